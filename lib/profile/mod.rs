@@ -11,6 +11,7 @@ pub mod load;
 pub mod metrics;
 pub mod output;
 pub mod pipeline;
+pub mod recirculation;
 pub mod resting;
 pub mod sphere;
 

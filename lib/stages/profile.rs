@@ -18,6 +18,7 @@ use crate::mesh::Grid;
 use crate::profile::codes::{Asce7Edition, Asce7Input, En1991Input};
 use crate::profile::pipeline::SolidFractionSource;
 use crate::profile::pipeline::{analyse, write_outputs, ProfileConfig, ProfileRun};
+use crate::profile::recirculation::{probe_line, recirculation};
 use crate::profile::{resting_mask, ParticleView, RestRule, RoofStrip};
 use crate::report::{self, FieldMap, LineChart, Series, SeriesKind};
 use crate::scene::{LoadedScene, Scene};
@@ -428,7 +429,25 @@ pub fn run(o: &ProfileOptions) -> Result<Vec<PathBuf>, StageError> {
     staged.extend(plot_stable(&run, staging.path())?);
     staged.push(write_profile_h5(&run, &scene, &snaps, staging.path())?);
     if let Some((with_snow, without)) = &fluid_pair {
-        staged.extend(fluid_figures(&scene, with_snow, without, staging.path())?);
+        // The probe line over the snow follows the surface of the profile of the same file.
+        let j = snaps
+            .iter()
+            .position(|s| &s.path == with_snow)
+            .unwrap_or(snaps.len() - 1);
+        let p = &run.profiles[j].1;
+        let surface: Vec<(f64, f64)> = p
+            .x_centres_m
+            .iter()
+            .copied()
+            .zip(p.s_surface_m.iter().copied())
+            .collect();
+        staged.extend(fluid_figures(
+            &scene,
+            with_snow,
+            without,
+            &surface,
+            staging.path(),
+        )?);
     }
     let written = staging.publish(&staged)?;
     if !o.quiet {
@@ -658,13 +677,31 @@ fn range_in(grid: &Grid, v: &[f64], x0: f64, h: f64, win: ((f64, f64), (f64, f64
     (lo, hi)
 }
 
-/// u/U0 maps with and without snow on one colour scale, and fluid.json with the strength of the
-/// reversed flow over the lower roof below the step top (x/H 0-3, z/H 1-2; Sect. 4.7: the step
-/// vortex should be no stronger with snow).
+/// Linear interpolation in (x, y) samples sorted by x, held constant beyond the ends.
+fn interpolate(samples: &[(f64, f64)], x: f64) -> f64 {
+    match samples.iter().position(|&(xs, _)| xs >= x) {
+        None => samples.last().map_or(0.0, |s| s.1),
+        Some(0) => samples[0].1,
+        Some(j) => {
+            let ((x0, y0), (x1, y1)) = (samples[j - 1], samples[j]);
+            y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+        }
+    }
+}
+
+/// Height of the probe line above the surface, in H (issue 4: u/U0 at 0.05 H above the roof).
+pub const PROBE_HEIGHT_H: f64 = 0.05;
+
+/// u/U0 maps with and without snow on one colour scale; fluid.json with the strength of the
+/// reversed flow over the lower roof below the step top (x/H 0-3, z/H 1-2) and the leading-edge
+/// bubble and step vortex on a probe line PROBE_HEIGHT_H above the surface (the bare roof, or the
+/// snow surface `surface` = (x, s_top) of the same file); probe-lines.csv with both lines.
+/// Sect. 4.7: the step vortex should be no stronger with snow.
 fn fluid_figures(
     scene: &LoadedScene,
     with_snow: &Path,
     without: &Path,
+    surface: &[(f64, f64)],
     dir: &Path,
 ) -> Result<Vec<PathBuf>, StageError> {
     let s = &scene.scene;
@@ -729,6 +766,27 @@ fn fluid_figures(
     );
     let (min1, _) = range_in(&g1, &v1, x0, h, step_box);
     let (min0, _) = range_in(&g0, &v0, x0, h, step_box);
+    let roof = (x0, x0 + s.geometry.lower_roof_length_m);
+    let dz = PROBE_HEIGHT_H * h;
+    let line1 = probe_line(&g1, &v1, roof, h, dz, &|x| interpolate(surface, x))
+        .map_err(|e| bad(with_snow, e))?;
+    let line0 = probe_line(&g0, &v0, roof, h, dz, &|_| 0.0).map_err(|e| bad(without, e))?;
+    let length_h = s.geometry.lower_roof_length_m / h;
+    let rec1 = recirculation(&line1, length_h, PROBE_HEIGHT_H);
+    let rec0 = recirculation(&line0, length_h, PROBE_HEIGHT_H);
+    let csv = dir.join("probe-lines.csv");
+    let mut text = format!(
+        "# u/U0 on a line {PROBE_HEIGHT_H} H above the surface (bare roof / snow surface), U0 = \
+         {u0:.6} m/s\nx_over_h,z_nosnow_m,u_over_u0_nosnow,z_snow_m,u_over_u0_snow\n"
+    );
+    for j in 0..line0.x_over_h.len().min(line1.x_over_h.len()) {
+        text.push_str(&format!(
+            "{:.6},{:.6},{:.6},{:.6},{:.6}\n",
+            line0.x_over_h[j], line0.z_m[j], line0.u_over_u0[j], line1.z_m[j], line1.u_over_u0[j]
+        ));
+    }
+    std::fs::write(&csv, text).map_err(|e| write_failed(&csv, e))?;
+    out.push(csv);
     let json = serde_json::json!({
         "u0_m_s": u0,
         "u0_definition": "v_b (H/z_b)^alpha, the inlet power law at z = H",
@@ -742,6 +800,8 @@ fn fluid_figures(
         "step_box_z_over_h": [step_box.1 .0, step_box.1 .1],
         "min_u_over_u0_step_box_with_snow": finite_or_null(min1),
         "min_u_over_u0_step_box_without_snow": finite_or_null(min0),
+        "recirculation_with_snow": rec1,
+        "recirculation_without_snow": rec0,
     });
     let p = dir.join("fluid.json");
     let text = serde_json::to_string_pretty(&json).map_err(|e| write_failed(&p, e))?;

@@ -34,8 +34,16 @@ test: build
 
 # The validation chain, one file target per stage, so an interrupted run resumes where it stopped.
 # Each stage resumes from its own restart files (--resume auto) when it was interrupted.
+# The coupled run goes to the scene's end time, then on in steps until the depth profile is stable
+# by the criteria file (pipelines/<scene>.criteria.toml), at most to the criteria's cap; the report
+# judges the criteria and fails the target (exit 1) if a required one fails.
+CRITERIA ?= $(SCENE:.toml=.criteria.toml)
+REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(OUT)/validation)
+
+# The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.
 validate: build $(OUT)/profile/metrics.json
-	@echo "validate: $(SCENE) -> $(OUT)"
+	$(BIN)/snowdrift-validate report --scene $(SCENE) --criteria $(CRITERIA) --run $(OUT)/run \
+	  --profile $(OUT)/profile -o $(REPORT)
 
 $(OUT)/mesh.h5: $(SCENE) $(BIN)/snowdrift-mesh
 	@mkdir -p $(OUT)
@@ -47,8 +55,14 @@ $(OUT)/bed.h5: $(OUT)/mesh.h5 $(BIN)/snowdrift-settle
 $(OUT)/run/flow0.h5: $(OUT)/mesh.h5 $(BIN)/snowdrift-couple
 	$(BIN)/snowdrift-couple --scene $(SCENE) --mesh $(OUT)/mesh.h5 -o $(OUT)/run --flow-only
 
-$(OUT)/run/done: $(OUT)/bed.h5 $(OUT)/run/flow0.h5
-	$(BIN)/snowdrift-couple --scene $(SCENE) --mesh $(OUT)/mesh.h5 --bed $(OUT)/bed.h5 -o $(OUT)/run --resume auto
+$(OUT)/run/done: $(OUT)/bed.h5 $(OUT)/run/flow0.h5 $(CRITERIA) $(BIN)/snowdrift-profile $(BIN)/snowdrift-validate
+	@while :; do \
+	  t=$$($(BIN)/snowdrift-validate next --scene $(SCENE) --criteria $(CRITERIA) --profile $(OUT)/profile) || exit $$?; \
+	  [ "$$t" = done ] && break; \
+	  echo "couple: on to t = $$t s"; \
+	  $(BIN)/snowdrift-couple --scene $(SCENE) --mesh $(OUT)/mesh.h5 --bed $(OUT)/bed.h5 -o $(OUT)/run --resume auto --until $$t || exit $$?; \
+	  $(BIN)/snowdrift-profile --scene $(SCENE) --input $(OUT)/run -o $(OUT)/profile --quiet || exit $$?; \
+	done
 	@touch $@
 
 $(OUT)/profile/metrics.json: $(OUT)/run/done $(BIN)/snowdrift-profile

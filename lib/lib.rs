@@ -17,3 +17,4 @@ pub mod profile;
 pub mod report;
 pub mod scene;
 pub mod stages;
+pub mod validation;

@@ -75,7 +75,7 @@ impl Scene {
 
 /// The toml error names the key and, for an unknown one, the valid keys; add the table it is in,
 /// which the message alone does not say.
-fn describe_toml_error(text: &str, e: &toml::de::Error) -> String {
+pub(crate) fn describe_toml_error(text: &str, e: &toml::de::Error) -> String {
     let msg = e.message().to_string();
     let table = e
         .span()

@@ -7,3 +7,4 @@ pub mod couple;
 pub mod dem_setup;
 pub mod profile;
 pub mod settle;
+pub mod validate;

@@ -1,0 +1,127 @@
+//! Stage 5: judge a finished run against its criteria file and write validation/report.md.
+
+use clap::{Parser, Subcommand};
+use snowdrift::cli::{finish, StageError};
+use snowdrift::scene::Scene;
+use snowdrift::stages::validate::{
+    failure_message, is_stable, next_step, run, Next, ValidateOptions,
+};
+use snowdrift::validation::{ladder, Criteria};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Validation of a coupled run: the criteria of pipelines/<scene>.criteria.toml (the paper's
+/// Case 1: drift rising to x/H 2.5, the pit at the step, a stable state, n_C, the step vortex
+/// with and without snow) with pass/fail, and the report with the pictures and the verification
+/// ladder. Exit 0 when every required criterion holds, 1 when one fails, 2 on bad input.
+#[derive(Parser, Debug)]
+#[command(name = "snowdrift-validate", version)]
+struct Args {
+    #[command(subcommand)]
+    what: What,
+}
+
+#[derive(Subcommand, Debug)]
+enum What {
+    /// Judge the run and write report.md, criteria.json and the pictures into the output folder.
+    Report {
+        #[arg(long)]
+        scene: PathBuf,
+        /// Criteria file (TOML), e.g. pipelines/tsuchiya2002.criteria.toml.
+        #[arg(long)]
+        criteria: PathBuf,
+        /// The coupled run's folder (diagnostics.csv).
+        #[arg(long)]
+        run: PathBuf,
+        /// The profile stage's output folder (metrics.json, profile.csv, fluid.json, pictures).
+        #[arg(long)]
+        profile: PathBuf,
+        /// Folder of the verification ladder's records (written by `make test`).
+        #[arg(long)]
+        ladder: Option<PathBuf>,
+        /// Markdown file appended to the report (repeatable), e.g. the air-model comparison.
+        #[arg(long)]
+        append: Vec<PathBuf>,
+        #[arg(short, long, default_value = "validation")]
+        output: PathBuf,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// For the run-on loop: print the simulated time to run the coupled stage on to, or `done`
+    /// (stable, or the criteria's cap reached; the reason on stderr).
+    Next {
+        #[arg(long)]
+        scene: PathBuf,
+        #[arg(long)]
+        criteria: PathBuf,
+        #[arg(long)]
+        profile: PathBuf,
+    },
+    /// Exit 0 if the profile's last snapshots are stable by the criteria, 1 if not yet.
+    Stable {
+        #[arg(long)]
+        criteria: PathBuf,
+        #[arg(long)]
+        profile: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let r = match Args::parse().what {
+        What::Report {
+            scene,
+            criteria,
+            run: run_dir,
+            profile,
+            ladder: l,
+            append,
+            output,
+            quiet,
+        } => run(&ValidateOptions {
+            scene,
+            criteria,
+            run: run_dir,
+            profile,
+            ladder: l.unwrap_or_else(ladder::default_dir),
+            appendices: append,
+            output,
+            quiet,
+        })
+        .and_then(|v| match failure_message(&v) {
+            None => Ok(()),
+            Some(m) => Err(StageError { code: 1, message: m }),
+        }),
+        What::Next {
+            scene,
+            criteria,
+            profile,
+        } => Scene::load(&scene)
+            .map_err(StageError::from)
+            .and_then(|s| {
+                let c = Criteria::load(&criteria)?;
+                match next_step(&s.scene, &c, &profile)? {
+                    Next::RunUntil(t) => println!("{t}"),
+                    Next::Done(why) => {
+                        eprintln!("snowdrift-validate: {why}");
+                        println!("done");
+                    }
+                }
+                Ok(())
+            }),
+        What::Stable { criteria, profile } => Criteria::load(&criteria)
+            .map_err(StageError::from)
+            .and_then(|c| is_stable(&c, &profile))
+            .and_then(|(stable, text)| {
+                println!("{} {text}", if stable { "stable:" } else { "not stable:" });
+                if stable {
+                    Ok(())
+                } else {
+                    Err(StageError {
+                        code: 1,
+                        message: "not stable yet".into(),
+                    })
+                }
+            }),
+    };
+    finish("snowdrift-validate", r)
+}

@@ -1,0 +1,325 @@
+//! The validation stage (`snowdrift-validate`): the criteria of `make validate` (issue 6, DESIGN
+//! §4 rung 4) applied to the outputs of the profile stage and the run's diagnostics, and the
+//! report (validation/report.md) with the pictures and the verification ladder.
+//!
+//! It reads only files other stages wrote (profile/metrics.json, profile.csv, fluid.json and the
+//! pictures; run/diagnostics.csv), so any of them can be produced by another program.
+
+use super::profile::Staging;
+use crate::cli::StageError;
+use crate::profile::recirculation::Recirculation;
+use crate::scene::Scene;
+use crate::validation::criteria::Criteria;
+use crate::validation::judge::{judge, BalanceRow, Evidence, Verdict};
+use crate::validation::ladder;
+use crate::validation::report::{failures, render, RunFacts};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Debug)]
+pub struct ValidateOptions {
+    pub scene: PathBuf,
+    pub criteria: PathBuf,
+    /// The coupled run's directory (diagnostics.csv).
+    pub run: PathBuf,
+    /// The profile stage's output directory.
+    pub profile: PathBuf,
+    /// Ladder records (default out/ladder).
+    pub ladder: PathBuf,
+    /// Markdown files appended to the report (e.g. the air-model comparison).
+    pub appendices: Vec<PathBuf>,
+    /// Where report.md and its pictures go.
+    pub output: PathBuf,
+    pub quiet: bool,
+}
+
+fn bad(path: &Path, what: impl std::fmt::Display) -> StageError {
+    StageError::bad_input(format!("{}: {what}", path.display()))
+}
+
+fn read(path: &Path) -> Result<String, StageError> {
+    std::fs::read_to_string(path).map_err(|e| bad(path, format!("cannot read: {e}")))
+}
+
+/// The parts of metrics.json the criteria use.
+#[derive(Deserialize)]
+struct Metrics {
+    end_bins: usize,
+    evolution_times_s: Vec<f64>,
+    evolution_s_over_smax: Vec<Vec<f64>>,
+}
+
+fn metrics(dir: &Path) -> Result<Metrics, StageError> {
+    let p = dir.join("metrics.json");
+    serde_json::from_str(&read(&p)?).map_err(|e| bad(&p, format!("not a profile metrics file: {e}")))
+}
+
+/// A CSV with a header line (after `#` comments): the named columns as numbers.
+fn csv_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, StageError> {
+    let text = read(path)?;
+    let mut lines = text.lines().filter(|l| !l.starts_with('#') && !l.is_empty());
+    let header: Vec<String> = lines
+        .next()
+        .ok_or_else(|| bad(path, "empty file"))?
+        .split(',')
+        // "time [s]" -> "time": the unit is for people.
+        .map(|h| h.split(" [").next().unwrap_or(h).trim().to_string())
+        .collect();
+    let idx: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            header.iter().position(|h| h == n).ok_or_else(|| {
+                bad(
+                    path,
+                    format!("no column `{n}`; the header has {}", header.join(", ")),
+                )
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut cols = vec![Vec::new(); names.len()];
+    for (row, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        for (c, &j) in idx.iter().enumerate() {
+            let v = cells
+                .get(j)
+                .and_then(|t| t.trim().parse::<f64>().ok())
+                .ok_or_else(|| {
+                    bad(
+                        path,
+                        format!("data row {}: column `{}` is not a number", row + 1, names[c]),
+                    )
+                })?;
+            cols[c].push(v);
+        }
+    }
+    Ok(cols)
+}
+
+fn balance(run: &Path) -> Result<(Vec<BalanceRow>, f64), StageError> {
+    let p = run.join("diagnostics.csv");
+    let c = csv_columns(
+        &p,
+        &[
+            "time",
+            "particles_on_roof",
+            "particles_airborne",
+            "particles_removed",
+            "particles_inserted",
+            "momentum_imbalance_rel",
+        ],
+    )?;
+    let rows = (0..c[0].len())
+        .map(|j| BalanceRow {
+            time_s: c[0][j],
+            on_roof: c[1][j],
+            airborne: c[2][j],
+            removed: c[3][j],
+            inserted: c[4][j],
+        })
+        .collect();
+    // A NaN imbalance must fail the check, so it counts as infinite.
+    let worst = c[5]
+        .iter()
+        .map(|v| if v.is_nan() { f64::INFINITY } else { v.abs() })
+        .fold(0.0, f64::max);
+    Ok((rows, worst))
+}
+
+fn flow(dir: &Path) -> Result<Option<(Recirculation, Recirculation)>, StageError> {
+    let p = dir.join("fluid.json");
+    if !p.exists() {
+        return Ok(None);
+    }
+    #[derive(Deserialize)]
+    struct Fluid {
+        recirculation_with_snow: Recirculation,
+        recirculation_without_snow: Recirculation,
+    }
+    let f: Fluid = serde_json::from_str(&read(&p)?).map_err(|e| bad(&p, e))?;
+    Ok(Some((f.recirculation_without_snow, f.recirculation_with_snow)))
+}
+
+/// The evidence of a finished run, from the profile and run directories.
+pub fn gather(profile: &Path, run: &Path) -> Result<Evidence, StageError> {
+    let m = metrics(profile)?;
+    let prof = csv_columns(&profile.join("profile.csv"), &["x_over_h", "s_over_sd"])?;
+    let (rows, worst) = balance(run)?;
+    let fl = flow(profile)?;
+    Ok(Evidence {
+        x_over_h: prof[0].clone(),
+        s_over_sd: prof[1].clone(),
+        end_bins: m.end_bins,
+        evolution_times_s: m.evolution_times_s,
+        evolution_s_over_smax: m.evolution_s_over_smax,
+        balance: rows,
+        max_momentum_imbalance: worst,
+        flow_without_snow: fl.as_ref().map(|f| f.0.clone()),
+        flow_with_snow: fl.map(|f| f.1),
+    })
+}
+
+/// Whether the run's last snapshots are stable by the criteria (for the run-on loop).
+pub fn is_stable(criteria: &Criteria, profile: &Path) -> Result<(bool, String), StageError> {
+    let m = metrics(profile)?;
+    let s = &criteria.stable_state;
+    let st = crate::profile::detect_stable(
+        &m.evolution_times_s,
+        &m.evolution_s_over_smax,
+        s.tolerance,
+        s.window_s,
+    )
+    .map_err(|e| bad(&profile.join("metrics.json"), e))?;
+    let t = m.evolution_times_s.last().copied().unwrap_or(0.0);
+    let text = match st.final_window_max_change {
+        Some(c) => format!(
+            "t = {t:.4} s: s/s_max changed by {c:.4} over the last {} s (tolerance {})",
+            s.window_s, s.tolerance
+        ),
+        None => format!(
+            "t = {t:.4} s: the snapshots do not yet cover a window of {} s",
+            s.window_s
+        ),
+    };
+    Ok((st.stable_at_end, text))
+}
+
+/// Pictures of the profile stage copied beside the report, with their captions.
+const PICTURES: [(&str, &str); 5] = [
+    (
+        "profile.png",
+        "Depth profile s/S_d against x/H with the ASCE 7 and EN 1991-1-3 shapes (cf. Fig. 9)",
+    ),
+    (
+        "evolution.png",
+        "s/s_max against x/H over time (cf. Fig. 8)",
+    ),
+    (
+        "stable.png",
+        "Largest change of s/s_max between snapshots (stable-state test)",
+    ),
+    ("u-nosnow.png", "u/U0 without snow (cf. Fig. 13)"),
+    ("u-snow.png", "u/U0 with snow at the last snapshot (cf. Fig. 13)"),
+];
+
+/// Judge the run and write the report; Ok(verdicts) even when criteria fail (the caller decides
+/// the exit code), Err only for missing or unreadable inputs.
+pub fn run(o: &ValidateOptions) -> Result<Vec<Verdict>, StageError> {
+    let scene = Scene::load(&o.scene)?;
+    let criteria = Criteria::load(&o.criteria)?;
+    let evidence = gather(&o.profile, &o.run)?;
+    let verdicts = judge(&criteria, &evidence);
+    let (rungs, problems) = ladder::read_all(&o.ladder);
+    let staging = Staging::new(&o.output, "validate")?;
+    let mut files = Vec::new();
+    let mut images = Vec::new();
+    for (name, caption) in PICTURES {
+        let src = o.profile.join(name);
+        if src.exists() {
+            let dst = staging.path().join(name);
+            std::fs::copy(&src, &dst).map_err(|e| bad(&dst, e))?;
+            files.push(dst);
+            images.push((name.to_string(), caption.to_string()));
+        }
+    }
+    let appendices = o
+        .appendices
+        .iter()
+        .map(|p| read(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let facts = RunFacts {
+        scene_name: scene.scene.scene.name.clone(),
+        scene_description: scene.scene.scene.description.clone(),
+        scene_file: o.scene.display().to_string(),
+        scene_hash: scene.hash(),
+        criteria_file: o.criteria.display().to_string(),
+        criteria_source: criteria.source.clone(),
+        producer: crate::checkpoint::producer(),
+        created: crate::checkpoint::iso8601_now(),
+        simulated_s: evidence.balance.last().map_or(0.0, |r| r.time_s),
+        cfd_steps: evidence.balance.len().saturating_sub(1),
+        snapshots: evidence.evolution_times_s.len(),
+        images,
+        appendices,
+    };
+    let flow = evidence
+        .flow_without_snow
+        .as_ref()
+        .zip(evidence.flow_with_snow.as_ref());
+    let text = render(&facts, &verdicts, flow, &rungs, &problems);
+    let md = staging.path().join("report.md");
+    std::fs::write(&md, text).map_err(|e| bad(&md, e))?;
+    files.push(md);
+    let json = staging.path().join("criteria.json");
+    let body = serde_json::to_string_pretty(&verdicts).map_err(|e| bad(&json, e))?;
+    std::fs::write(&json, body).map_err(|e| bad(&json, e))?;
+    files.push(json);
+    staging.publish(&files)?;
+    if !o.quiet {
+        for v in &verdicts {
+            println!(
+                "({}) {:<4} {}: {}",
+                v.id,
+                v.status.label(),
+                v.title,
+                v.measured
+            );
+        }
+        println!("wrote {}", o.output.join("report.md").display());
+    }
+    Ok(verdicts)
+}
+
+/// The failure message for the exit code, or None when every required criterion holds.
+pub fn failure_message(v: &[Verdict]) -> Option<String> {
+    let f = failures(v);
+    (!f.is_empty()).then(|| {
+        format!(
+            "validation failed: {}",
+            f.iter()
+                .map(|v| format!("({}) {}", v.id, v.title))
+                .collect::<Vec<_>>()
+                .join("; ")
+        )
+    })
+}
+
+/// What the run-on loop of `make validate` does next (issue 6 (3): from the scene's end time on
+/// until stable, within the criteria's cap).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Next {
+    /// Run the coupled stage on to this simulated time, s.
+    RunUntil(f64),
+    /// Stop: the reason (stable, or the cap reached).
+    Done(String),
+}
+
+/// No profile yet: run to the scene's end time. Else stop when stable or at the cap, otherwise
+/// extend by `extend_s` (not beyond the cap).
+pub fn next_step(scene: &Scene, criteria: &Criteria, profile: &Path) -> Result<Next, StageError> {
+    let s = &criteria.stable_state;
+    let end = scene.couple.end_time_s;
+    if !profile.join("metrics.json").exists() {
+        return Ok(Next::RunUntil(end));
+    }
+    let (stable, text) = is_stable(criteria, profile)?;
+    let t = metrics(profile)?
+        .evolution_times_s
+        .last()
+        .copied()
+        .unwrap_or(0.0);
+    // Snapshots land on whole CFD steps, so the last one may fall a fraction of a step short of
+    // the requested time: 1e-6 s is far below any CFD step.
+    let slack = 1e-6;
+    Ok(if t + slack < end {
+        Next::RunUntil(end)
+    } else if stable {
+        Next::Done(format!("stable: {text}"))
+    } else if t + slack >= s.cap_time_s {
+        Next::Done(format!(
+            "cap of {} s reached without a stable state: {text}",
+            s.cap_time_s
+        ))
+    } else {
+        Next::RunUntil((t + s.extend_s).min(s.cap_time_s))
+    })
+}

@@ -1,0 +1,208 @@
+//! The criteria file of a validation case (`pipelines/<scene>.criteria.toml`): what the paper says
+//! the run must show (Sect. 4.3-4.7, Table 3), with the numbers that decide pass or fail.
+//!
+//! Kept out of the scene file on purpose: the scene is the physics (its hash guards every
+//! checkpoint), the criteria are the judgement of a finished run, and changing a tolerance must not
+//! invalidate hours of simulation.
+
+use crate::scene::SceneError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One criterion's switch: judged (a failure fails the validation) or reported only.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Judgement {
+    /// A failure makes `snowdrift-validate` exit non-zero.
+    Required,
+    /// Measured and shown, never failing (for scenes too small or too short to show the effect).
+    Report,
+}
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Criteria {
+    /// Where the expectations come from (printed at the head of the report).
+    pub source: String,
+    pub drift_rise: DriftRise,
+    pub end_pit: EndPit,
+    pub stable_state: StableCriterion,
+    pub particles_on_roof: ParticlesOnRoof,
+    pub flow: FlowCriterion,
+}
+
+/// (1) s/S_d rises from the windward edge to about x/H = `to_x_over_h` (Sect. 4.4, Fig. 9).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriftRise {
+    pub judgement: Judgement,
+    /// The rise is measured as the least-squares slope of s/S_d over x/H in [0, to_x_over_h].
+    pub to_x_over_h: f64,
+    /// The profile's maximum must lie in this x/H window.
+    pub peak_window_x_over_h: [f64; 2],
+}
+
+/// (2) An eroded pit at the end of the lower roof (Sect. 4.3, Fig. 10): the mean depth over the
+/// last bins before the step is below the peak by at least `min_depth_over_sd` S_d.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndPit {
+    pub judgement: Judgement,
+    pub min_depth_over_sd: f64,
+}
+
+/// (3) A stable state (Sect. 3.5, principle 1): s/s_max changes by less than `tolerance` over
+/// `window_s` of simulated time. The run is continued in steps of `extend_s` until it is stable or
+/// reaches `cap_time_s`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StableCriterion {
+    pub judgement: Judgement,
+    pub tolerance: f64,
+    pub window_s: f64,
+    /// The paper's time to the stable state (Sect. 4.3: "basically stable after 1.0 s").
+    pub paper_time_s: f64,
+    pub extend_s: f64,
+    pub cap_time_s: f64,
+}
+
+/// (4) Particles left on the lower roof within `relative_tolerance` of `expected` (Table 3, n_C).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticlesOnRoof {
+    pub judgement: Judgement,
+    /// None: the scene has no published count; the measured one is reported.
+    pub expected: Option<u64>,
+    pub relative_tolerance: f64,
+}
+
+/// (5) The flow over the lower roof with snow against the flow without it (Sect. 4.7): the step
+/// vortex must be no stronger with snow, i.e. its strongest backflow |min u/U0| with snow may
+/// exceed the one without by at most `strength_tolerance`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlowCriterion {
+    pub judgement: Judgement,
+    pub strength_tolerance: f64,
+}
+
+fn range(file: &Path, key: &str, value: f64, allowed: &str) -> SceneError {
+    SceneError::Range {
+        file: file.to_path_buf(),
+        key: key.into(),
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
+}
+
+impl Criteria {
+    pub fn load(path: &Path) -> Result<Criteria, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Criteria::parse(&text, path)
+    }
+
+    pub fn parse(text: &str, file: &Path) -> Result<Criteria, SceneError> {
+        let c: Criteria = toml::from_str(text).map_err(|e| SceneError::Parse {
+            file: file.to_path_buf(),
+            message: crate::scene::describe_toml_error(text, &e),
+        })?;
+        c.check(file)?;
+        Ok(c)
+    }
+
+    fn check(&self, file: &Path) -> Result<(), SceneError> {
+        let positive = |key: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(range(file, key, v, "must be > 0"))
+            }
+        };
+        let r = &self.drift_rise;
+        positive("drift_rise.to_x_over_h", r.to_x_over_h)?;
+        let [a, b] = r.peak_window_x_over_h;
+        if !(a.is_finite() && b.is_finite() && a < b) {
+            return Err(SceneError::Range {
+                file: file.to_path_buf(),
+                key: "drift_rise.peak_window_x_over_h".into(),
+                value: format!("[{a}, {b}]"),
+                allowed: "two finite x/H values, the first below the second".into(),
+            });
+        }
+        positive("end_pit.min_depth_over_sd", self.end_pit.min_depth_over_sd)?;
+        let s = &self.stable_state;
+        if !(s.tolerance > 0.0 && s.tolerance < 1.0) {
+            return Err(range(
+                file,
+                "stable_state.tolerance",
+                s.tolerance,
+                "must be in (0, 1): a change of s/s_max",
+            ));
+        }
+        positive("stable_state.window_s", s.window_s)?;
+        positive("stable_state.paper_time_s", s.paper_time_s)?;
+        positive("stable_state.extend_s", s.extend_s)?;
+        positive("stable_state.cap_time_s", s.cap_time_s)?;
+        let p = &self.particles_on_roof;
+        if !(p.relative_tolerance > 0.0 && p.relative_tolerance < 1.0) {
+            return Err(range(
+                file,
+                "particles_on_roof.relative_tolerance",
+                p.relative_tolerance,
+                "must be in (0, 1)",
+            ));
+        }
+        if p.expected == Some(0) {
+            return Err(range(
+                file,
+                "particles_on_roof.expected",
+                0.0,
+                "must be > 0, or left out when the scene has no published count",
+            ));
+        }
+        let t = self.flow.strength_tolerance;
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(range(file, "flow.strength_tolerance", t, "must be >= 0"));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CASE1: &str = include_str!("../../pipelines/tsuchiya2002.criteria.toml");
+
+    #[test]
+    fn the_case1_file_parses() {
+        let c = Criteria::parse(CASE1, Path::new("case1")).unwrap();
+        assert_eq!(c.particles_on_roof.expected, Some(124_720));
+        assert_eq!(c.stable_state.paper_time_s, 1.0);
+    }
+
+    #[test]
+    fn bad_values_name_the_file_key_value_and_range() {
+        let text = CASE1.replace("tolerance = 0.05", "tolerance = 1.5");
+        let e = Criteria::parse(&text, Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("c.toml") && e.contains("stable_state.tolerance") && e.contains("1.5"),
+            "{e}"
+        );
+        let text = CASE1.replace("judgement = \"required\"", "judgement = \"maybe\"");
+        let e = Criteria::parse(&text, Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("maybe") || e.contains("unknown variant"), "{e}");
+        let text = CASE1.replace("[end_pit]", "[end_pit]\ndepth = 3");
+        let e = Criteria::parse(&text, Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("depth"), "{e}");
+    }
+}

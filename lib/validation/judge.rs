@@ -1,0 +1,455 @@
+//! The criteria applied to a finished run: each gives a verdict with the measured figures beside
+//! the expected ones, so the report reads as a table.
+
+use super::criteria::{Criteria, Judgement};
+use crate::profile::detect_stable;
+use crate::profile::recirculation::{Recirculation, Zone};
+use serde::Serialize;
+
+/// What the run and the profile stage produced, as the judge needs it.
+#[derive(Clone, Debug)]
+pub struct Evidence {
+    /// Final depth profile: bin centres (x/H from the windward edge) and s/S_d.
+    pub x_over_h: Vec<f64>,
+    pub s_over_sd: Vec<f64>,
+    /// Bins at the step end averaged for the pit depth.
+    pub end_bins: usize,
+    /// s/s_max per snapshot, with the snapshot times.
+    pub evolution_times_s: Vec<f64>,
+    pub evolution_s_over_smax: Vec<Vec<f64>>,
+    /// The run's diagnostics (one entry per CFD step).
+    pub balance: Vec<BalanceRow>,
+    /// Largest relative momentum imbalance of the exchange over the run.
+    pub max_momentum_imbalance: f64,
+    /// Reversed flow on the probe line, with and without snow (None: no fluid maps).
+    pub flow_with_snow: Option<Recirculation>,
+    pub flow_without_snow: Option<Recirculation>,
+}
+
+/// Particle counts of one diagnostics row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BalanceRow {
+    pub time_s: f64,
+    pub on_roof: f64,
+    pub airborne: f64,
+    pub removed: f64,
+    pub inserted: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Status {
+    Pass,
+    Fail,
+    /// Measured, not judged (`judgement = "report"`, or nothing to compare with).
+    Info,
+}
+
+impl Status {
+    pub fn label(self) -> &'static str {
+        match self {
+            Status::Pass => "PASS",
+            Status::Fail => "FAIL",
+            Status::Info => "info",
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Verdict {
+    pub id: &'static str,
+    pub title: &'static str,
+    pub status: Status,
+    pub measured: String,
+    pub expected: String,
+}
+
+/// Exact particle bookkeeping and momentum balance of the exchange: always required, on any scene.
+pub const MOMENTUM_IMBALANCE_MAX: f64 = 1e-10;
+
+fn status(ok: bool, j: Judgement) -> Status {
+    match (j, ok) {
+        (Judgement::Report, _) => Status::Info,
+        (Judgement::Required, true) => Status::Pass,
+        (Judgement::Required, false) => Status::Fail,
+    }
+}
+
+fn slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    if sxx > 0.0 {
+        sxy / sxx
+    } else {
+        0.0
+    }
+}
+
+fn zone_text(z: &Option<Zone>) -> String {
+    match z {
+        Some(z) => format!(
+            "x/H {:.2}-{:.2}, min u/U0 {:.3}",
+            z.start_x_over_h, z.end_x_over_h, z.min_u_over_u0
+        ),
+        None => "none".into(),
+    }
+}
+
+/// |strongest backflow| of a zone, 0 without one.
+fn strength(z: &Option<Zone>) -> f64 {
+    z.as_ref().map_or(0.0, |z| (-z.min_u_over_u0).max(0.0))
+}
+
+pub fn judge(c: &Criteria, e: &Evidence) -> Vec<Verdict> {
+    let mut out = vec![integrity(e)];
+    out.push(drift_rise(c, e));
+    out.push(end_pit(c, e));
+    out.push(stable(c, e));
+    out.push(particles(c, e));
+    out.push(flow(c, e));
+    out
+}
+
+fn integrity(e: &Evidence) -> Verdict {
+    let initial = e
+        .balance
+        .first()
+        .map(|r| r.on_roof + r.airborne + r.removed - r.inserted);
+    let broken = initial.and_then(|n0| {
+        e.balance
+            .iter()
+            .find(|r| r.on_roof + r.airborne + r.removed - r.inserted != n0)
+    });
+    let ok = initial.is_some()
+        && broken.is_none()
+        && e.max_momentum_imbalance <= MOMENTUM_IMBALANCE_MAX;
+    let measured = match (initial, broken) {
+        (None, _) => "no diagnostics rows".into(),
+        (Some(n0), Some(r)) => format!(
+            "at t = {:.4} s: {} + {} + {} - {} != {n0}",
+            r.time_s, r.on_roof, r.airborne, r.removed, r.inserted
+        ),
+        (Some(n0), None) => {
+            let r = e.balance[e.balance.len() - 1];
+            format!(
+                "{} rows, each on roof + airborne + removed - inserted = {n0} (last: {} + {} + {} \
+                 - {}); max momentum imbalance {:.1e}",
+                e.balance.len(),
+                r.on_roof,
+                r.airborne,
+                r.removed,
+                r.inserted,
+                e.max_momentum_imbalance
+            )
+        }
+    };
+    Verdict {
+        id: "0",
+        title: "bookkeeping: particle count and exchanged momentum balance",
+        status: if ok { Status::Pass } else { Status::Fail },
+        measured,
+        expected: format!(
+            "count exact in every row; relative momentum imbalance <= {MOMENTUM_IMBALANCE_MAX:.0e}"
+        ),
+    }
+}
+
+fn drift_rise(c: &Criteria, e: &Evidence) -> Verdict {
+    let r = &c.drift_rise;
+    let (x, y): (Vec<f64>, Vec<f64>) = e
+        .x_over_h
+        .iter()
+        .zip(&e.s_over_sd)
+        .filter(|(x, _)| **x <= r.to_x_over_h)
+        .map(|(a, b)| (*a, *b))
+        .unzip();
+    let k = slope(&x, &y);
+    let (mut ip, mut peak) = (0, f64::NEG_INFINITY);
+    for (j, &v) in e.s_over_sd.iter().enumerate() {
+        if v > peak {
+            (ip, peak) = (j, v);
+        }
+    }
+    let x_peak = e.x_over_h.get(ip).copied().unwrap_or(f64::NAN);
+    let [a, b] = r.peak_window_x_over_h;
+    let ok = x.len() >= 2 && k > 0.0 && x_peak >= a && x_peak <= b;
+    Verdict {
+        id: "1",
+        title: "s/S_d rises from the windward edge to about x/H = 2.5",
+        status: status(ok, r.judgement),
+        measured: format!(
+            "slope of s/S_d over x/H 0-{:.2}: {k:+.3} per H; peak s/S_d {peak:.3} at x/H {x_peak:.2}",
+            r.to_x_over_h
+        ),
+        expected: format!("slope > 0; peak in x/H {a:.2}-{b:.2}"),
+    }
+}
+
+fn end_pit(c: &Criteria, e: &Evidence) -> Verdict {
+    let n = e.s_over_sd.len();
+    let m = e.end_bins.clamp(1, n.max(1));
+    let (ok, measured) = if n > m {
+        let end = e.s_over_sd[n - m..].iter().sum::<f64>() / m as f64;
+        let upstream = e.s_over_sd[..n - m]
+            .iter()
+            .cloned()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let depth = upstream - end;
+        (
+            depth >= c.end_pit.min_depth_over_sd,
+            format!(
+                "s/S_d over the last {m} bins {end:.3}, peak upstream {upstream:.3}: pit {depth:.3} S_d"
+            ),
+        )
+    } else {
+        (false, format!("only {n} bins"))
+    };
+    Verdict {
+        id: "2",
+        title: "an eroded pit at the end of the lower roof",
+        status: status(ok, c.end_pit.judgement),
+        measured,
+        expected: format!("pit >= {:.2} S_d below the peak", c.end_pit.min_depth_over_sd),
+    }
+}
+
+fn stable(c: &Criteria, e: &Evidence) -> Verdict {
+    let s = &c.stable_state;
+    let t_end = e.evolution_times_s.last().copied().unwrap_or(0.0);
+    let (ok, measured) = match detect_stable(
+        &e.evolution_times_s,
+        &e.evolution_s_over_smax,
+        s.tolerance,
+        s.window_s,
+    ) {
+        Err(err) => (false, err.to_string()),
+        Ok(st) => {
+            let change = st
+                .final_window_max_change
+                .map_or("window not covered".into(), |v| format!("{v:.3}"));
+            let when = st.t_stable_s.map_or("not reached".into(), |t| {
+                format!("stable from t = {t:.3} s (paper: {:.1} s)", s.paper_time_s)
+            });
+            (
+                st.stable_at_end,
+                format!("{when}; change of s/s_max over the last {:.2} s: {change}; run ended at t = {t_end:.3} s (cap {:.2} s)", s.window_s, s.cap_time_s),
+            )
+        }
+    };
+    Verdict {
+        id: "3",
+        title: "a stable state is reached",
+        status: status(ok, s.judgement),
+        measured,
+        expected: format!(
+            "s/s_max changes < {:.0} % over {:.2} s",
+            100.0 * s.tolerance,
+            s.window_s
+        ),
+    }
+}
+
+fn particles(c: &Criteria, e: &Evidence) -> Verdict {
+    let p = &c.particles_on_roof;
+    let last = e.balance.last().map(|r| r.on_roof);
+    let (ok, measured, expected) = match (last, p.expected) {
+        (None, _) => (false, "no diagnostics".into(), "-".into()),
+        (Some(n), Some(x)) => {
+            let rel = (n - x as f64) / x as f64;
+            (
+                rel.abs() <= p.relative_tolerance,
+                format!("{n} on the roof ({:+.1} %)", 100.0 * rel),
+                format!("{x} +- {:.0} % (Table 3, n_C)", 100.0 * p.relative_tolerance),
+            )
+        }
+        (Some(n), None) => (
+            true,
+            format!("{n} on the roof"),
+            "no published count for this scene".into(),
+        ),
+    };
+    let st = if p.expected.is_none() {
+        Status::Info
+    } else {
+        status(ok, p.judgement)
+    };
+    Verdict {
+        id: "4",
+        title: "particles left on the lower roof",
+        status: st,
+        measured,
+        expected,
+    }
+}
+
+fn flow(c: &Criteria, e: &Evidence) -> Verdict {
+    let (w, wo) = match (&e.flow_with_snow, &e.flow_without_snow) {
+        (Some(w), Some(wo)) => (w, wo),
+        _ => {
+            return Verdict {
+                id: "5",
+                title: "step vortex no stronger with snow than without",
+                status: status(false, c.flow.judgement),
+                measured: "no u fields with and without snow to compare".into(),
+                expected: "fluid maps from the run and flow0.h5".into(),
+            }
+        }
+    };
+    let (sw, so) = (strength(&w.step_vortex), strength(&wo.step_vortex));
+    let ok = sw <= so + c.flow.strength_tolerance;
+    Verdict {
+        id: "5",
+        title: "step vortex no stronger with snow than without",
+        status: status(ok, c.flow.judgement),
+        measured: format!(
+            "without snow: bubble {}, step vortex {}{}; with snow: bubble {}, step vortex {}{}",
+            zone_text(&wo.leading_edge_bubble),
+            zone_text(&wo.step_vortex),
+            if wo.merged { " (one zone)" } else { "" },
+            zone_text(&w.leading_edge_bubble),
+            zone_text(&w.step_vortex),
+            if w.merged { " (one zone)" } else { "" },
+        ),
+        expected: format!(
+            "|min u/U0| of the step vortex with snow <= without + {:.2}",
+            c.flow.strength_tolerance
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::validation::criteria::Criteria;
+    use std::path::Path;
+
+    fn case1() -> Criteria {
+        Criteria::parse(
+            include_str!("../../pipelines/tsuchiya2002.criteria.toml"),
+            Path::new("case1"),
+        )
+        .unwrap()
+    }
+
+    fn zone(a: f64, b: f64, m: f64) -> Zone {
+        Zone {
+            start_x_over_h: a,
+            end_x_over_h: b,
+            min_u_over_u0: m,
+            min_at_x_over_h: 0.5 * (a + b),
+        }
+    }
+
+    fn rec(bubble: Option<Zone>, vortex: Option<Zone>) -> Recirculation {
+        Recirculation {
+            probe_height_over_h: 0.05,
+            zones: bubble.iter().chain(vortex.iter()).cloned().collect(),
+            leading_edge_bubble: bubble,
+            step_vortex: vortex,
+            merged: false,
+        }
+    }
+
+    /// A Fig. 9-like drift: rising to x/H 2.5, a pit over the last two bins, stable for 0.4 s.
+    fn drift() -> Evidence {
+        let x: Vec<f64> = (0..30).map(|j| 0.05 + 0.1 * j as f64).collect();
+        let s: Vec<f64> = x
+            .iter()
+            .map(|&x| if x < 2.8 { 0.5 + 0.6 * x / 2.5 } else { 0.6 })
+            .collect();
+        let smax = s.iter().cloned().fold(0.0, f64::max);
+        let norm: Vec<f64> = s.iter().map(|v| v / smax).collect();
+        let times = vec![0.8, 0.9, 1.0, 1.1, 1.2];
+        let evo = times.iter().map(|_| norm.clone()).collect();
+        let n0 = 126_920.0;
+        Evidence {
+            x_over_h: x,
+            s_over_sd: s,
+            end_bins: 2,
+            evolution_times_s: times,
+            evolution_s_over_smax: evo,
+            balance: vec![
+                BalanceRow {
+                    time_s: 0.0,
+                    on_roof: n0,
+                    airborne: 0.0,
+                    removed: 0.0,
+                    inserted: 0.0,
+                },
+                BalanceRow {
+                    time_s: 1.2,
+                    on_roof: 124_000.0,
+                    airborne: 1_000.0,
+                    removed: n0 - 125_000.0,
+                    inserted: 0.0,
+                },
+            ],
+            max_momentum_imbalance: 1e-15,
+            flow_with_snow: Some(rec(Some(zone(0.1, 0.5, -0.1)), Some(zone(2.6, 3.0, -0.05)))),
+            flow_without_snow: Some(rec(Some(zone(0.1, 0.8, -0.2)), Some(zone(2.4, 3.0, -0.09)))),
+        }
+    }
+
+    #[test]
+    fn a_drift_like_the_paper_passes_every_criterion() {
+        let v = judge(&case1(), &drift());
+        for x in &v {
+            assert_eq!(x.status, Status::Pass, "{} {}: {}", x.id, x.title, x.measured);
+        }
+    }
+
+    #[test]
+    fn each_criterion_fails_on_its_own_defect() {
+        let c = case1();
+        let fails = |e: &Evidence, id: &str| {
+            let v = judge(&c, e);
+            let x = v.iter().find(|x| x.id == id).unwrap();
+            assert_eq!(x.status, Status::Fail, "{id}: {}", x.measured);
+            for y in v.iter().filter(|y| y.id != id) {
+                assert_eq!(y.status, Status::Pass, "{id} broke {}: {}", y.id, y.measured);
+            }
+        };
+        let mut e = drift();
+        e.balance[1].removed += 1.0;
+        fails(&e, "0");
+        let mut e = drift();
+        e.max_momentum_imbalance = 1e-6;
+        fails(&e, "0");
+        // (1) falling profile with the peak at the windward edge (the pit stays at the end).
+        let mut e = drift();
+        let n = e.s_over_sd.len();
+        for j in 0..n - 2 {
+            e.s_over_sd[j] = 1.1 - 0.2 * e.x_over_h[j];
+        }
+        fails(&e, "1");
+        // (2) no pit: the last bins nearly as deep as the peak.
+        let mut e = drift();
+        e.s_over_sd[n - 2] = 1.1;
+        e.s_over_sd[n - 1] = 1.1;
+        fails(&e, "2");
+        // (3) the last snapshot differs by 10 % in one bin.
+        let mut e = drift();
+        e.evolution_s_over_smax.last_mut().unwrap()[5] += 0.1;
+        fails(&e, "3");
+        // (4) 10 % fewer particles on the roof than Table 3 (moved to removed: balance still exact).
+        let mut e = drift();
+        e.balance[1].on_roof -= 12_472.0;
+        e.balance[1].removed += 12_472.0;
+        fails(&e, "4");
+        // (5) the vortex with snow stronger than without by more than 0.02 U0.
+        let mut e = drift();
+        e.flow_with_snow.as_mut().unwrap().step_vortex = Some(zone(2.0, 3.0, -0.12));
+        fails(&e, "5");
+    }
+
+    #[test]
+    fn report_only_criteria_never_fail() {
+        let mut c = case1();
+        c.drift_rise.judgement = Judgement::Report;
+        let mut e = drift();
+        e.s_over_sd.reverse();
+        let v = judge(&c, &e);
+        assert_eq!(v[1].status, Status::Info);
+    }
+}

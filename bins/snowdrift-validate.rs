@@ -89,25 +89,26 @@ fn main() -> ExitCode {
         })
         .and_then(|v| match failure_message(&v) {
             None => Ok(()),
-            Some(m) => Err(StageError { code: 1, message: m }),
+            Some(m) => Err(StageError {
+                code: 1,
+                message: m,
+            }),
         }),
         What::Next {
             scene,
             criteria,
             profile,
-        } => Scene::load(&scene)
-            .map_err(StageError::from)
-            .and_then(|s| {
-                let c = Criteria::load(&criteria)?;
-                match next_step(&s.scene, &c, &profile)? {
-                    Next::RunUntil(t) => println!("{t}"),
-                    Next::Done(why) => {
-                        eprintln!("snowdrift-validate: {why}");
-                        println!("done");
-                    }
+        } => Scene::load(&scene).map_err(StageError::from).and_then(|s| {
+            let c = Criteria::load(&criteria)?;
+            match next_step(&s.scene, &c, &profile)? {
+                Next::RunUntil(t) => println!("{t}"),
+                Next::Done(why) => {
+                    eprintln!("snowdrift-validate: {why}");
+                    println!("done");
                 }
-                Ok(())
-            }),
+            }
+            Ok(())
+        }),
         What::Stable { criteria, profile } => Criteria::load(&criteria)
             .map_err(StageError::from)
             .and_then(|c| is_stable(&c, &profile))

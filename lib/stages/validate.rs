@@ -51,13 +51,16 @@ struct Metrics {
 
 fn metrics(dir: &Path) -> Result<Metrics, StageError> {
     let p = dir.join("metrics.json");
-    serde_json::from_str(&read(&p)?).map_err(|e| bad(&p, format!("not a profile metrics file: {e}")))
+    serde_json::from_str(&read(&p)?)
+        .map_err(|e| bad(&p, format!("not a profile metrics file: {e}")))
 }
 
 /// A CSV with a header line (after `#` comments): the named columns as numbers.
 fn csv_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, StageError> {
     let text = read(path)?;
-    let mut lines = text.lines().filter(|l| !l.starts_with('#') && !l.is_empty());
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty());
     let header: Vec<String> = lines
         .next()
         .ok_or_else(|| bad(path, "empty file"))?
@@ -86,7 +89,11 @@ fn csv_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, StageError>
                 .ok_or_else(|| {
                     bad(
                         path,
-                        format!("data row {}: column `{}` is not a number", row + 1, names[c]),
+                        format!(
+                            "data row {}: column `{}` is not a number",
+                            row + 1,
+                            names[c]
+                        ),
                     )
                 })?;
             cols[c].push(v);
@@ -136,7 +143,10 @@ fn flow(dir: &Path) -> Result<Option<(Recirculation, Recirculation)>, StageError
         recirculation_without_snow: Recirculation,
     }
     let f: Fluid = serde_json::from_str(&read(&p)?).map_err(|e| bad(&p, e))?;
-    Ok(Some((f.recirculation_without_snow, f.recirculation_with_snow)))
+    Ok(Some((
+        f.recirculation_without_snow,
+        f.recirculation_with_snow,
+    )))
 }
 
 /// The evidence of a finished run, from the profile and run directories.
@@ -198,7 +208,10 @@ const PICTURES: [(&str, &str); 5] = [
         "Largest change of s/s_max between snapshots (stable-state test)",
     ),
     ("u-nosnow.png", "u/U0 without snow (cf. Fig. 13)"),
-    ("u-snow.png", "u/U0 with snow at the last snapshot (cf. Fig. 13)"),
+    (
+        "u-snow.png",
+        "u/U0 with snow at the last snapshot (cf. Fig. 13)",
+    ),
 ];
 
 /// Judge the run and write the report; Ok(verdicts) even when criteria fail (the caller decides

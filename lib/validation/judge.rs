@@ -121,9 +121,8 @@ fn integrity(e: &Evidence) -> Verdict {
             .iter()
             .find(|r| r.on_roof + r.airborne + r.removed - r.inserted != n0)
     });
-    let ok = initial.is_some()
-        && broken.is_none()
-        && e.max_momentum_imbalance <= MOMENTUM_IMBALANCE_MAX;
+    let ok =
+        initial.is_some() && broken.is_none() && e.max_momentum_imbalance <= MOMENTUM_IMBALANCE_MAX;
     let measured = match (initial, broken) {
         (None, _) => "no diagnostics rows".into(),
         (Some(n0), Some(r)) => format!(
@@ -210,7 +209,10 @@ fn end_pit(c: &Criteria, e: &Evidence) -> Verdict {
         title: "an eroded pit at the end of the lower roof",
         status: status(ok, c.end_pit.judgement),
         measured,
-        expected: format!("pit >= {:.2} S_d below the peak", c.end_pit.min_depth_over_sd),
+        expected: format!(
+            "pit >= {:.2} S_d below the peak",
+            c.end_pit.min_depth_over_sd
+        ),
     }
 }
 
@@ -233,7 +235,7 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
             });
             (
                 st.stable_at_end,
-                format!("{when}; change of s/s_max over the last {:.2} s: {change}; run ended at t = {t_end:.3} s (cap {:.2} s)", s.window_s, s.cap_time_s),
+                format!("{when}; change of s/s_max over the last {} s: {change}; run ended at t = {t_end:.3} s (cap {:.2} s)", s.window_s, s.cap_time_s),
             )
         }
     };
@@ -243,7 +245,7 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
         status: status(ok, s.judgement),
         measured,
         expected: format!(
-            "s/s_max changes < {:.0} % over {:.2} s",
+            "s/s_max changes < {:.0} % over {} s",
             100.0 * s.tolerance,
             s.window_s
         ),
@@ -260,7 +262,10 @@ fn particles(c: &Criteria, e: &Evidence) -> Verdict {
             (
                 rel.abs() <= p.relative_tolerance,
                 format!("{n} on the roof ({:+.1} %)", 100.0 * rel),
-                format!("{x} +- {:.0} % (Table 3, n_C)", 100.0 * p.relative_tolerance),
+                format!(
+                    "{x} +- {:.0} % (Table 3, n_C)",
+                    100.0 * p.relative_tolerance
+                ),
             )
         }
         (Some(n), None) => (
@@ -395,7 +400,14 @@ mod tests {
     fn a_drift_like_the_paper_passes_every_criterion() {
         let v = judge(&case1(), &drift());
         for x in &v {
-            assert_eq!(x.status, Status::Pass, "{} {}: {}", x.id, x.title, x.measured);
+            assert_eq!(
+                x.status,
+                Status::Pass,
+                "{} {}: {}",
+                x.id,
+                x.title,
+                x.measured
+            );
         }
     }
 
@@ -407,7 +419,13 @@ mod tests {
             let x = v.iter().find(|x| x.id == id).unwrap();
             assert_eq!(x.status, Status::Fail, "{id}: {}", x.measured);
             for y in v.iter().filter(|y| y.id != id) {
-                assert_eq!(y.status, Status::Pass, "{id} broke {}: {}", y.id, y.measured);
+                assert_eq!(
+                    y.status,
+                    Status::Pass,
+                    "{id} broke {}: {}",
+                    y.id,
+                    y.measured
+                );
             }
         };
         let mut e = drift();

@@ -51,7 +51,9 @@ impl Rung {
 
 /// Where the tests leave their records: `out/ladder/` in the crate root.
 pub fn default_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("out").join("ladder")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("out")
+        .join("ladder")
 }
 
 fn file_name(r: &Rung) -> String {

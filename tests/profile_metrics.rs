@@ -46,6 +46,15 @@ fn profile_stable_detector_synthetic() {
     assert_eq!(below.t_stable_s, Some(0.0));
     assert_eq!(above.t_stable_s, None);
 
+    // An early lull does not count: quiet until 0.3 s, then changing until 0.8 s, then fixed.
+    let lull: Vec<Vec<f64>> = ts
+        .iter()
+        .map(|&t| vec![0.2 + 0.6 * (t.clamp(0.3, 0.8) - 0.3), 1.0, 0.7])
+        .collect();
+    let st = detect_stable(&ts, &lull, 0.05, 0.2).unwrap();
+    // From 0.70 the change to 0.8 is 0.06, from 0.75 it is 0.03.
+    assert!((st.t_stable_s.unwrap() - 0.75).abs() < 1e-12, "{st:?}");
+
     // A series shorter than the window cannot be declared stable.
     let short = times(3, 0.05);
     let st = detect_stable(&short, &series(&short, 0.0, 0.0), 0.05, 0.2).unwrap();

@@ -34,8 +34,9 @@ pub struct StableState {
     pub tolerance: f64,
     /// Simulated time the change must stay below the tolerance (default 0.2 s).
     pub window_s: f64,
-    /// Earliest snapshot time t such that every snapshot in [t, t + window] differs from the one
-    /// at t by less than the tolerance in every bin (the window must be covered by snapshots).
+    /// Earliest snapshot time t from which the profile stays stable: for t and every later
+    /// snapshot t', the snapshots in [t', t' + window] differ from the one at t' by less than the
+    /// tolerance in every bin (the window after t must be covered by snapshots).
     pub t_stable_s: Option<f64>,
     /// Over the last window of the series: largest change relative to the last snapshot at or
     /// before t_end - window (None if the series is shorter than the window).
@@ -66,21 +67,32 @@ pub fn detect_stable(
     // Float slack so that snapshots every 0.05 s cover a 0.2 s window exactly.
     let eps = 1e-9 * window_s.max(1.0);
     let n = times.len();
-    let mut t_stable = None;
-    'k: for k in 0..n {
-        let mut covered = false;
+    // quiet[k]: every snapshot after t_k up to the first at or beyond t_k + window (or to the end
+    // of the series, if it ends first) differs from the one at t_k by less than the tolerance;
+    // covered[k]: the series reaches t_k + window.
+    let mut quiet = vec![true; n];
+    let mut covered = vec![false; n];
+    for k in 0..n {
         for j in k + 1..n {
             if max_abs_diff(&norm[j], &norm[k]) >= tolerance {
-                continue 'k;
+                quiet[k] = false;
+                break;
             }
             if times[j] - times[k] >= window_s - eps {
-                covered = true;
+                covered[k] = true;
                 break;
             }
         }
-        if covered {
-            t_stable = Some(times[k]);
+    }
+    // Stable from t_k: this and every later window quiet, and at least this one complete, so an
+    // early lull before the drift forms does not count.
+    let mut t_stable = None;
+    for k in (0..n).rev() {
+        if !quiet[k] {
             break;
+        }
+        if covered[k] {
+            t_stable = Some(times[k]);
         }
     }
     let final_change = if n > 0 && times[n - 1] - times[0] >= window_s - eps {

@@ -1,0 +1,208 @@
+//! snowdrift-validate end to end on the files the profile and coupled stages write (metrics.json,
+//! profile.csv, fluid.json, diagnostics.csv), built here by hand: a drift like the paper's passes,
+//! each defect fails with exit 1 and names its criterion, a missing file is exit 2, and the run-on
+//! loop's `next` asks for the end time, then extensions, then stops at the cap or when stable.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const CASE1_SCENE: &str = "pipelines/tsuchiya2002.toml";
+const CASE1_CRITERIA: &str = "pipelines/tsuchiya2002.criteria.toml";
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_snowdrift-validate")
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("stage-validate-{name}"));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(d.join("run")).unwrap();
+    std::fs::create_dir_all(d.join("profile")).unwrap();
+    d
+}
+
+/// The drift: s/S_d rising to x/H 2.75, a pit over the last two bins; snapshots every 0.1 s up to
+/// `t_end`, identical from 0.8 s on (stable), different before.
+fn write_run(dir: &Path, t_end: f64, on_roof_end: u64, vortex_with_snow: f64) {
+    let x: Vec<f64> = (0..30).map(|j| 0.05 + 0.1 * j as f64).collect();
+    let s: Vec<f64> = x
+        .iter()
+        .map(|&x| if x < 2.8 { 0.5 + 0.6 * x / 2.5 } else { 0.6 })
+        .collect();
+    let mut csv = String::from("# synthetic\nx_m,x_over_h,s_m,s_over_sd,surface_m\n");
+    for (a, b) in x.iter().zip(&s) {
+        csv += &format!("{},{a},{},{b},{}\n", 8.0 + 0.9 * a, 0.1 * b, 0.1 * b);
+    }
+    std::fs::write(dir.join("profile/profile.csv"), csv).unwrap();
+    let smax = s.iter().cloned().fold(0.0, f64::max);
+    let final_norm: Vec<f64> = s.iter().map(|v| v / smax).collect();
+    let n = (t_end / 0.1).round() as usize;
+    let times: Vec<f64> = (0..=n).map(|j| 0.1 * j as f64).collect();
+    let evo: Vec<Vec<f64>> = times
+        .iter()
+        .map(|&t| {
+            if t >= 0.8 - 1e-9 {
+                final_norm.clone()
+            } else {
+                vec![1.0; x.len()]
+            }
+        })
+        .collect();
+    let metrics = serde_json::json!({
+        "end_bins": 2,
+        "evolution_times_s": times,
+        "evolution_s_over_smax": evo,
+        "peak_s_over_sd": 1.16,
+    });
+    std::fs::write(dir.join("profile/metrics.json"), metrics.to_string()).unwrap();
+    let zone = |a: f64, b: f64, m: f64| {
+        serde_json::json!({"start_x_over_h": a, "end_x_over_h": b, "min_u_over_u0": m,
+                           "min_at_x_over_h": 0.5 * (a + b)})
+    };
+    let rec = |bubble: serde_json::Value, vortex: serde_json::Value| {
+        serde_json::json!({"probe_height_over_h": 0.05, "zones": [bubble.clone(), vortex.clone()],
+                           "leading_edge_bubble": bubble, "step_vortex": vortex, "merged": false})
+    };
+    let fluid = serde_json::json!({
+        "recirculation_with_snow": rec(zone(0.1, 0.5, -0.1), zone(2.6, 3.0, vortex_with_snow)),
+        "recirculation_without_snow": rec(zone(0.1, 0.8, -0.2), zone(2.4, 3.0, -0.09)),
+    });
+    std::fs::write(dir.join("profile/fluid.json"), fluid.to_string()).unwrap();
+    let n0 = 126_920u64;
+    let mut d = String::from(
+        "time [s],particles_on_roof [1],particles_airborne [1],particles_removed [1],\
+         particles_inserted [1],momentum_imbalance_rel [1]\n",
+    );
+    d += &format!("0,{n0},0,0,0,0\n");
+    d += &format!(
+        "{t_end},{on_roof_end},1000,{},0,1e-15\n",
+        n0 - on_roof_end - 1000
+    );
+    std::fs::write(dir.join("run/diagnostics.csv"), d).unwrap();
+}
+
+fn report(dir: &Path) -> Output {
+    Command::new(bin())
+        .current_dir(root())
+        .args([
+            "report",
+            "--scene",
+            CASE1_SCENE,
+            "--criteria",
+            CASE1_CRITERIA,
+        ])
+        .arg("--run")
+        .arg(dir.join("run"))
+        .arg("--profile")
+        .arg(dir.join("profile"))
+        .arg("--ladder")
+        .arg(dir.join("ladder"))
+        .arg("-o")
+        .arg(dir.join("validation"))
+        .output()
+        .unwrap()
+}
+
+fn next(dir: &Path) -> String {
+    let o = Command::new(bin())
+        .current_dir(root())
+        .args(["next", "--scene", CASE1_SCENE, "--criteria", CASE1_CRITERIA])
+        .arg("--profile")
+        .arg(dir.join("profile"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout).unwrap().trim().to_string()
+}
+
+#[test]
+fn a_paper_like_drift_passes_and_the_report_holds_every_criterion() {
+    let d = tmpdir("pass");
+    write_run(&d, 1.2, 124_000, -0.05);
+    let o = report(&d);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{out}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let md = std::fs::read_to_string(d.join("validation/report.md")).unwrap();
+    assert!(md.contains("## Result: PASS"), "{md}");
+    for id in 0..=5 {
+        assert!(
+            md.contains(&format!("| {id} | ")),
+            "criterion {id} missing:\n{md}"
+        );
+    }
+    assert!(
+        md.contains("stable from t = 0.800 s (paper: 1.0 s)"),
+        "{md}"
+    );
+    assert!(md.contains("124000 on the roof (-0.6 %)"), "{md}");
+    assert!(md.contains("No records"), "empty ladder not said:\n{md}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("validation/criteria.json")).unwrap())
+            .unwrap();
+    assert_eq!(json.as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn a_failed_criterion_exits_1_and_is_named() {
+    let d = tmpdir("fail");
+    // 10 % fewer particles than n_C and a step vortex stronger with snow.
+    write_run(&d, 1.2, 112_000, -0.2);
+    let o = report(&d);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("(4) particles left on the lower roof") && err.contains("(5) step vortex"),
+        "{err}"
+    );
+    let md = std::fs::read_to_string(d.join("validation/report.md")).unwrap();
+    assert!(
+        md.contains("## Result: FAIL (2 of the required criteria: 4, 5)"),
+        "{md}"
+    );
+}
+
+#[test]
+fn a_missing_input_is_exit_2_naming_the_file() {
+    let d = tmpdir("missing");
+    write_run(&d, 1.2, 124_000, -0.05);
+    std::fs::remove_file(d.join("run/diagnostics.csv")).unwrap();
+    let o = report(&d);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("diagnostics.csv"), "{err}");
+    assert!(!d.join("validation/report.md").exists());
+}
+
+#[test]
+fn the_run_on_loop_goes_to_the_end_time_then_on_until_stable_or_the_cap() {
+    let d = tmpdir("next");
+    std::fs::remove_dir_all(d.join("profile")).unwrap();
+    // No profile yet: the scene's end time (Case 1: 1.0 s).
+    assert_eq!(next(&d), "1");
+    std::fs::create_dir_all(d.join("profile")).unwrap();
+    // Stable from 0.8 s, the run at 1.0 s covers 0.8-1.0: done.
+    write_run(&d, 1.0, 124_000, -0.05);
+    assert_eq!(next(&d), "done");
+    // Not stable at 1.0 s: on by extend_s = 0.2 s.
+    let m = d.join("profile/metrics.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+    v["evolution_s_over_smax"][9][3] = serde_json::json!(0.9);
+    std::fs::write(&m, v.to_string()).unwrap();
+    assert_eq!(next(&d), "1.2");
+    // At the cap (3.0 s) and still moving: done (criterion 3 then fails in the report).
+    write_run(&d, 3.0, 124_000, -0.05);
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+    v["evolution_s_over_smax"][30][3] = serde_json::json!(0.9);
+    std::fs::write(&m, v.to_string()).unwrap();
+    assert_eq!(next(&d), "done");
+}

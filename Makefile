@@ -9,7 +9,7 @@ CARGO  ?= cargo
 SUDO   := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 APT    := DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get
 
-.PHONY: all deps build test validate bench bench-dem clean help
+.PHONY: all deps build test validate bench bench-dem scaling clean help
 
 all: build
 
@@ -18,6 +18,7 @@ help:
 	@echo "make test                                   set up, build, run the test suite (release)"
 	@echo "make bench                                  throughput benchmarks (not part of the tests)"
 	@echo "make bench-dem                              DEM throughput and settled packing vs LIGGGHTS (~15 min)"
+	@echo "make scaling                                cost per particle-step and per cell-step, 10^4 - 10^6 (~10 min)"
 
 # System packages: libhdf5 for the checkpoints, h5dump for inspecting them. Installed only if absent.
 deps:
@@ -78,6 +79,11 @@ bench-dem: deps
 	@python3 -c "import numpy" 2>/dev/null || python3 -m pip install -q numpy
 	$(CARGO) bench --no-run --bench dem_peer
 	python3 benches/bench_dem.py --work out/bench-dem
+
+# Cost per particle-step (10^4 - 10^6 grains) and per cell-step (10^4 - 10^6 cells), each point in
+# its own process for its peak memory; log-log chart with the fitted exponents (issue 8).
+scaling: deps
+	$(CARGO) bench --bench scaling -- all validation/scaling
 
 clean:
 	rm -rf out

@@ -9,7 +9,7 @@ CARGO  ?= cargo
 SUDO   := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 APT    := DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get
 
-.PHONY: all deps build test validate bench bench-dem scaling clean help
+.PHONY: all deps build test validate bench bench-dem scaling stability clean help
 
 all: build
 
@@ -84,6 +84,11 @@ bench-dem: deps
 # its own process for its peak memory; log-log chart with the fitted exponents (issue 8).
 scaling: deps
 	$(CARGO) bench --bench scaling -- all validation/scaling
+
+# Where the DEM step fails: dt/T_R 0.05-2 with and without cohesion; each point at rest, caught by
+# the blow-up detector, or moving undetected (issue 8).
+stability: deps
+	$(CARGO) bench --bench stability -- validation/stability
 
 clean:
 	rm -rf out

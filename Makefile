@@ -9,7 +9,7 @@ CARGO  ?= cargo
 SUDO   := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 APT    := DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get
 
-.PHONY: all deps build test validate bench bench-dem scaling clean help
+.PHONY: all deps build test validate bench bench-dem scaling clean help calibrate
 
 all: build
 
@@ -68,6 +68,55 @@ $(OUT)/run/done: $(OUT)/bed.h5 $(OUT)/run/flow0.h5 $(CRITERIA) $(BIN)/snowdrift-
 
 $(OUT)/profile/metrics.json: $(OUT)/run/done $(BIN)/snowdrift-profile
 	$(BIN)/snowdrift-profile --scene $(SCENE) --input $(OUT)/run -o $(OUT)/profile
+
+# The Eq. (34) sweep (Sect. 3.5.2): short coupled runs of the quick scene on the grid of
+# pipelines/calibrate/quick.toml, then the fit and the compensated speed -> $(CAL_OUT)/calibration.*
+# `snowdrift-calibrate sweep` writes one scene per point (unchanged files untouched) and
+# points.mk; the sub-make then builds one file target per stage and point, so an interrupted
+# sweep resumes where it stopped (each run also resumes from its own checkpoints). Binaries are
+# order-only prerequisites: relinking does not restart a finished sweep (rm -rf $(CAL_OUT) does).
+CAL_PLAN ?= pipelines/calibrate/quick.toml
+CAL_OUT  ?= out/calibrate
+
+calibrate: build
+	$(BIN)/snowdrift-calibrate sweep --plan $(CAL_PLAN) -o $(CAL_OUT)
+	$(MAKE) --no-print-directory CAL_SWEEP=1 $(CAL_OUT)/calibration.toml
+
+ifdef CAL_SWEEP
+include $(CAL_OUT)/points.mk
+.PRECIOUS: $(CAL_OUT)/%/mesh.h5 $(CAL_OUT)/m2-%/bed.h5 $(CAL_OUT)/m3-%/bed.h5 $(CAL_OUT)/%/run/flow0.h5 \
+  $(CAL_OUT)/%/run/done
+
+$(CAL_OUT)/%/mesh.h5: $(CAL_OUT)/%/scene.toml | $(BIN)/snowdrift-mesh
+	$(BIN)/snowdrift-mesh --scene $< -o $@
+
+# Mode 2 starts from the settled base bed, relabelled per point (the settle stage reads none of
+# the keys a point changes); mode 3 has no bed, its settle stage writes an empty one.
+$(CAL_OUT)/base/bed.h5: $(CAL_OUT)/base/mesh.h5 | $(BIN)/snowdrift-settle
+	$(BIN)/snowdrift-settle --scene $(CAL_OUT)/base/scene.toml --mesh $< -o $@ --resume auto
+$(CAL_OUT)/m2-%/bed.h5: $(CAL_OUT)/m2-%/scene.toml $(CAL_OUT)/base/bed.h5 | $(BIN)/snowdrift-calibrate
+	$(BIN)/snowdrift-calibrate rebase --from $(CAL_OUT)/base/bed.h5 --scene $< -o $@
+$(CAL_OUT)/m3-%/bed.h5: $(CAL_OUT)/m3-%/mesh.h5 | $(BIN)/snowdrift-settle
+	$(BIN)/snowdrift-settle --scene $(CAL_OUT)/m3-$*/scene.toml --mesh $< -o $@ --quiet
+
+# The no-snow air of the point's inlet speed (about 10 s), then the coupled run. A run that stops
+# on a numerical error (exit 3) leaves its message in run/failed and the sweep goes on: the fit
+# lists it and leaves it out (rm its run/done and run/failed to try it again).
+$(CAL_OUT)/%/run/flow0.h5: $(CAL_OUT)/%/mesh.h5 | $(BIN)/snowdrift-couple
+	$(BIN)/snowdrift-couple --scene $(CAL_OUT)/$*/scene.toml --mesh $< -o $(CAL_OUT)/$*/run --flow-only
+$(CAL_OUT)/%/run/done: $(CAL_OUT)/%/bed.h5 $(CAL_OUT)/%/run/flow0.h5
+	@rm -f $(CAL_OUT)/$*/run/failed
+	$(BIN)/snowdrift-couple --scene $(CAL_OUT)/$*/scene.toml --mesh $(CAL_OUT)/$*/mesh.h5 \
+	  --bed $< -o $(CAL_OUT)/$*/run --resume auto 2>$(CAL_OUT)/$*/run/stderr.txt; rc=$$?; \
+	  cat $(CAL_OUT)/$*/run/stderr.txt >&2; \
+	  if [ $$rc -eq 3 ]; then mv $(CAL_OUT)/$*/run/stderr.txt $(CAL_OUT)/$*/run/failed; \
+	  elif [ $$rc -ne 0 ]; then exit $$rc; fi
+	@touch $@
+
+$(CAL_OUT)/calibration.toml: $(CAL_POINTS:%=$(CAL_OUT)/%/run/done) | $(BIN)/snowdrift-calibrate
+	$(BIN)/snowdrift-calibrate --scene $(CAL_BASE) --runs $(CAL_POINTS:%=$(CAL_OUT)/%/run) \
+	  --target-rate $(CAL_TARGET_RATE) $(CAL_FIT_FLAGS) -o $(CAL_OUT)
+endif
 
 bench: bench-dem
 

@@ -1,8 +1,13 @@
 //! Stage 5: simulation-time and inlet-speed calibration from a sweep of coupled runs
 //! (Sect. 3.3 and 3.5, Eqs. 25-34) -> out/calibration.toml, calibration.csv, charts.
+//! `snowdrift-calibrate sweep` writes the sweep's point scenes for `make calibrate`;
+//! `snowdrift-calibrate rebase` relabels the shared settled bed for a point.
 
-use clap::Parser;
-use snowdrift::cli::{finish, init_threads};
+use clap::{Parser, Subcommand};
+use snowdrift::calibration::rebase::rebase;
+use snowdrift::calibration::sweep::SweepPlan;
+use snowdrift::cli::{finish, init_threads, StageError};
+use snowdrift::scene::Scene;
 use snowdrift::stages::calibrate::{run, CalibrateOptions, DEFAULT_WINDOW_FRACTION};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,13 +17,21 @@ use std::process::ExitCode;
 /// (Eqs. 25-30, Case 1 storm: 100 mm in 24 h), and give the compensated inlet speed for a target
 /// inflow rate. Prints the Eqs. (25)-(30) figures of the scene and the Table 3 bookkeeping.
 #[derive(Parser, Debug)]
-#[command(name = "snowdrift-calibrate", version)]
+#[command(
+    name = "snowdrift-calibrate",
+    version,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
 struct Args {
+    #[command(subcommand)]
+    cmd: Option<Cmd>,
     /// Scene file (TOML) being calibrated; every run must share its geometry.
-    #[arg(long)]
-    scene: PathBuf,
+    #[arg(long, required = true)]
+    scene: Option<PathBuf>,
     /// Run directories of the coupled stage; each contributes its latest ckpt-<step>.h5, whose
     /// own scene (root attribute scene_toml) gives its inlet speed, inflow rate and input mode.
+    /// A run is named by its directory, or by the parent of a directory named `run`.
     #[arg(long, num_args = 1.., required = true)]
     runs: Vec<PathBuf>,
     /// Output folder (created if missing).
@@ -31,6 +44,9 @@ struct Args {
     /// --scene, else of the run with inflow at the lowest rate).
     #[arg(long)]
     target_energy: Option<f64>,
+    /// Run (by name) whose mean particle kinetic energy the compensated speed keeps.
+    #[arg(long)]
+    target_run: Option<String>,
     /// Share of each run, at its end, over which the mean particle energy is time-averaged.
     #[arg(long, default_value_t = DEFAULT_WINDOW_FRACTION)]
     window_fraction: f64,
@@ -45,20 +61,97 @@ struct Args {
     threads: Option<usize>,
 }
 
+#[derive(Subcommand, Debug)]
+enum Cmd {
+    /// Check a sweep plan (pipelines/calibrate/*.toml) and write <out>/points.mk,
+    /// <out>/base/scene.toml and <out>/<point>/scene.toml; unchanged files are left alone.
+    Sweep {
+        /// The plan file.
+        #[arg(long)]
+        plan: PathBuf,
+        /// Sweep folder.
+        #[arg(short, long, default_value = "out/calibrate")]
+        output: PathBuf,
+        /// List the points and write nothing.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// Copy a settled bed (or a mesh) relabelled for a scene that agrees with its own in every
+    /// table the stage reads.
+    Rebase {
+        /// The checkpoint to copy (stage settle or mesh).
+        #[arg(long)]
+        from: PathBuf,
+        /// The scene the copy is for.
+        #[arg(long)]
+        scene: PathBuf,
+        /// The copy.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+}
+
+fn sweep(plan: PathBuf, output: PathBuf, dry_run: bool) -> Result<(), StageError> {
+    let p = SweepPlan::load(&plan).map_err(StageError::bad_input)?;
+    println!(
+        "sweep {}: {} points on {} ({} s each after spin-up), target n_tC = {} /s",
+        plan.display(),
+        p.points.len(),
+        p.base_path.display(),
+        p.spec.end_time_s,
+        p.spec.target_rate_per_s
+    );
+    for pt in &p.points {
+        println!(
+            "  {}: mode {}, v_b {} m/s, n_tC {} /s",
+            pt.id, pt.input_mode, pt.inlet_speed_m_s, pt.inflow_rate_per_s
+        );
+    }
+    if dry_run {
+        return Ok(());
+    }
+    let written = p.write(&output).map_err(|e| StageError {
+        code: 1,
+        message: e,
+    })?;
+    println!(
+        "{} file(s) new or changed in {}",
+        written.len(),
+        output.display()
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let a = Args::parse();
-    let r = init_threads(a.threads).and_then(|()| {
-        run(&CalibrateOptions {
-            scene: a.scene,
-            runs: a.runs,
-            output: a.output,
-            target_rate: a.target_rate,
-            target_energy: a.target_energy,
-            window_fraction: a.window_fraction,
-            quiet: a.quiet,
-            dry_run: a.dry_run,
-        })
-        .map(|_| ())
-    });
+    let r = match a.cmd {
+        Some(Cmd::Sweep {
+            plan,
+            output,
+            dry_run,
+        }) => sweep(plan, output, dry_run),
+        Some(Cmd::Rebase {
+            from,
+            scene,
+            output,
+        }) => Scene::load(&scene)
+            .map_err(StageError::from)
+            .and_then(|s| rebase(&from, &s, &output).map_err(StageError::bad_input))
+            .map(|p| println!("wrote {} (relabelled from {})", p.display(), from.display())),
+        None => init_threads(a.threads).and_then(|()| {
+            run(&CalibrateOptions {
+                scene: a.scene.unwrap_or_default(),
+                runs: a.runs,
+                output: a.output,
+                target_rate: a.target_rate,
+                target_energy: a.target_energy,
+                target_run: a.target_run,
+                window_fraction: a.window_fraction,
+                quiet: a.quiet,
+                dry_run: a.dry_run,
+            })
+            .map(|_| ())
+        }),
+    };
     finish("snowdrift-calibrate", r)
 }

@@ -23,6 +23,7 @@ fn sweep(noise: Option<(f64, u64)>) -> Vec<SweepPoint> {
                 inlet_speed_m_s: vn,
                 inflow_rate_per_s: n,
                 mean_ke_j: e,
+                input_mode: 3,
             });
         }
     }
@@ -84,4 +85,90 @@ fn calibration_fit_refuses_degenerate_sweeps() {
         .unwrap_err()
         .to_string()
         .contains("point 4"));
+}
+
+#[test]
+fn calibration_fit_reports_conditioning() {
+    // A 2x2 factorial in ln E = +/-1, ln n = +/-1: the centred regressors are orthogonal, so
+    // the condition number is exactly 1.
+    let mut fact = Vec::new();
+    for (le, ln, v) in [
+        (-1.0, -1.0, 10.0),
+        (1.0, -1.0, 14.0),
+        (-1.0, 1.0, 11.0),
+        (1.0, 1.0, 16.0),
+    ] {
+        fact.push(SweepPoint {
+            inlet_speed_m_s: v,
+            inflow_rate_per_s: f64::exp(ln),
+            mean_ke_j: f64::exp(le),
+            input_mode: 3,
+        });
+    }
+    let f = fit_power_law(&fact).unwrap();
+    println!(
+        "factorial: condition {:.12}, dof {}, warnings {:?}",
+        f.condition_number, f.dof, f.warnings
+    );
+    assert!((f.condition_number - 1.0).abs() < 1e-9);
+    assert_eq!(f.dof, 1);
+    assert!(
+        f.warnings
+            .iter()
+            .any(|w| w.contains("only 1 residual degree")),
+        "{:?}",
+        f.warnings
+    );
+    // The 20-point synthetic sweep is well conditioned and exact: no warning.
+    let good = fit_power_law(&sweep(None)).unwrap();
+    println!("20 points: condition {:.2}", good.condition_number);
+    // Correlation r of ln E and ln n over the grid gives sqrt((1+|r|)/(1-|r|)).
+    let pts = sweep(None);
+    let le: Vec<f64> = pts.iter().map(|p| p.mean_ke_j.ln()).collect();
+    let ln: Vec<f64> = pts.iter().map(|p| p.inflow_rate_per_s.ln()).collect();
+    let m = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (me, mn) = (m(&le), m(&ln));
+    let sxy: f64 = le.iter().zip(&ln).map(|(a, b)| (a - me) * (b - mn)).sum();
+    let sxx: f64 = le.iter().map(|a| (a - me).powi(2)).sum();
+    let syy: f64 = ln.iter().map(|b| (b - mn).powi(2)).sum();
+    let r = (sxy / (sxx * syy).sqrt()).abs();
+    let expect = ((1.0 + r) / (1.0 - r)).sqrt();
+    println!(
+        "20 points: r {r:.4}, condition {:.6} (expected {expect:.6})",
+        good.condition_number
+    );
+    assert!((good.condition_number - expect).abs() < 1e-9 * expect);
+    assert!(good.condition_number < 10.0);
+    assert_eq!(good.dof, 17);
+    assert!(good.warnings.is_empty(), "{:?}", good.warnings);
+    // Three points: the fit interpolates, which it must say.
+    let three = fit_power_law(&fact[..3]).unwrap();
+    assert_eq!(three.dof, 0);
+    assert!(
+        three.warnings[0].contains("passes through every point"),
+        "{:?}",
+        three.warnings
+    );
+    // ln E almost proportional to ln n: ill-conditioned, and said so.
+    let coll: Vec<SweepPoint> = [500.0, 1000.0, 2000.0, 4000.0, 8000.0]
+        .iter()
+        .enumerate()
+        .map(|(i, &n)| SweepPoint {
+            inlet_speed_m_s: 10.0 + i as f64,
+            inflow_rate_per_s: n,
+            mean_ke_j: 1e-9 * n * (1.0 + 1e-3 * (i % 2) as f64),
+            input_mode: 2,
+        })
+        .collect();
+    let c = fit_power_law(&coll).unwrap();
+    println!(
+        "collinear: condition {:.1}, warnings {:?}",
+        c.condition_number, c.warnings
+    );
+    assert!(c.condition_number > 10.0);
+    assert!(
+        c.warnings.iter().any(|w| w.starts_with("ill-conditioned")),
+        "{:?}",
+        c.warnings
+    );
 }

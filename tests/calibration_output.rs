@@ -20,6 +20,7 @@ fn calibration_writers_and_chart() {
                 inlet_speed_m_s: v,
                 inflow_rate_per_s: n,
                 mean_ke_j: (v / (a * f64::powf(n, c))).powf(1.0 / b),
+                input_mode: 3,
             });
         }
     }
@@ -40,6 +41,7 @@ fn calibration_writers_and_chart() {
             t_run_s: 19.8,
             mean_ke_j: e_ref,
             inlet_speed_m_s: 24.0,
+            input_mode: 3,
         }],
     )
     .unwrap();
@@ -48,10 +50,13 @@ fn calibration_writers_and_chart() {
         runs,
         sweep: sweep.clone(),
         fit: Some(fit),
+        fits_by_mode: vec![],
+        failed_runs: vec![],
         target: Some(CompensatedSpeed {
             target_rate_per_s: 5000.0,
             target_mean_ke_j: e_ref,
             inlet_speed_m_s: v_comp,
+            fit: "all points".into(),
         }),
     };
     let toml_path = dir.join("calibration.toml");
@@ -68,9 +73,14 @@ fn calibration_writers_and_chart() {
     let csv = std::fs::read_to_string(&csv_path).unwrap();
     let rows: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows.len(), 13);
-    let f: Vec<f64> = rows[1].split(',').map(|x| x.parse().unwrap()).collect();
+    let f: Vec<f64> = rows[1]
+        .split(',')
+        .take(6)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(f[0], 3.0, "input mode column");
     assert!(
-        (f[3] - f[0]).abs() < 1e-5,
+        (f[4] - f[1]).abs() < 1e-5,
         "fitted speed equals the exact one"
     );
 
@@ -110,6 +120,7 @@ fn calibration_pipeline_from_toml_config() {
                 inlet_speed_m_s: v,
                 inflow_rate_per_s: n,
                 mean_ke_j: (v / (a * f64::powf(n, c))).powf(1.0 / b),
+                input_mode: 3,
             });
         }
     }
@@ -120,6 +131,7 @@ fn calibration_pipeline_from_toml_config() {
         t_run_s: 100.0,
         mean_ke_j: sweep[2].mean_ke_j,
         inlet_speed_m_s: 24.0,
+        input_mode: 3,
     }];
     let report = calibrate(&cfg, &runs, &sweep).unwrap();
     let t = report.target.as_ref().unwrap();

@@ -7,7 +7,7 @@ use snowdrift::dem::blowup::KeMonitor;
 use snowdrift::dem::{DemRng, DemState, PairContacts, Particles, WallContacts};
 use snowdrift::diagnostics::TimeSeries;
 use snowdrift::scene::{LoadedScene, Scene};
-use snowdrift::stages::calibrate::window_mean;
+use snowdrift::stages::calibrate::{run_name, window_mean};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::Mutex;
@@ -238,18 +238,26 @@ fn stage_calibrate_recovers_power_law() {
     let csv = std::fs::read_to_string(out.join("calibration.csv")).unwrap();
     let rows: Vec<Vec<f64>> = csv
         .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with("inlet"))
-        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .filter(|l| !l.starts_with('#') && !l.starts_with("input_mode"))
+        .map(|l| l.split(',').take(6).map(|f| f.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 4);
     for r in &rows {
+        assert!(r[0] == 2.0 || r[0] == 3.0, "input mode {}", r[0]);
         assert!(
-            (r[3] - r[0]).abs() < 1e-5 * r[0],
+            (r[4] - r[1]).abs() < 1e-5 * r[1],
             "fitted {} vs {}",
-            r[3],
-            r[0]
+            r[4],
+            r[1]
         );
     }
+    // Two points per mode: no per-mode fit, and the report says why.
+    let by_mode = cal["fits_by_mode"].as_array().unwrap();
+    assert_eq!(by_mode.len(), 2);
+    assert!(by_mode[0]["note"]
+        .as_str()
+        .unwrap()
+        .contains("need at least 3"));
     for f in [
         "calibration-rate.svg",
         "calibration-rate.png",
@@ -316,4 +324,60 @@ fn stage_calibrate_bad_runs_exit_2() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("at least 3"), "{err}");
     assert!(!out.join("calibration.toml").exists());
+}
+
+#[test]
+fn stage_calibrate_target_run_and_run_names() {
+    assert_eq!(
+        run_name(Path::new("out/calibrate/m2-v12-n2000/run")),
+        "m2-v12-n2000"
+    );
+    assert_eq!(run_name(Path::new("out/sweep/run3")), "run3");
+    let d = tmpdir("target-run");
+    let mut runs = make_runs(&d);
+    // A sweep run that blew up: reported and left out, not an error.
+    let bad = d.join("m3-v24-n8000").join("run");
+    std::fs::create_dir_all(&bad).unwrap();
+    std::fs::write(
+        bad.join("failed"),
+        "\nsnowdrift-couple: error: DEM step 3853: overlap / radius = 1.0087e-1 exceeds the limit\n",
+    )
+    .unwrap();
+    runs.push(bad);
+    let out = d.join("out");
+    // Keep the energy of run3 (15 m/s at 10,000/s) at 1000/s: v = 15 (1000/10000)^0.1.
+    let (code, stdout, stderr) = run(&args(
+        &quick_path(),
+        &runs,
+        &out,
+        &["--target-rate", "1000", "--target-run", "run3"],
+    ));
+    assert_eq!(code, 0, "stdout {stdout}\nstderr {stderr}");
+    let cal: toml::Value =
+        toml::from_str(&std::fs::read_to_string(out.join("calibration.toml")).unwrap()).unwrap();
+    let v = cal["target"]["inlet_speed_m_s"].as_float().unwrap();
+    let expect = 15.0 * 0.1f64.powf(C);
+    println!("compensated v_b {v:.6} m/s, expected {expect:.6}");
+    assert!((v - expect).abs() < 1e-6 * expect);
+    assert_eq!(cal["target"]["fit"].as_str(), Some("all points"));
+    let failed = cal["failed_runs"].as_array().unwrap();
+    assert_eq!(failed.len(), 1);
+    assert_eq!(failed[0]["name"].as_str(), Some("m3-v24-n8000"));
+    assert!(failed[0]["reason"]
+        .as_str()
+        .unwrap()
+        .contains("overlap / radius"));
+    assert!(stdout.contains("m3-v24-n8000: LEFT OUT"), "{stdout}");
+    assert_eq!(cal["runs"].as_array().unwrap().len(), 4);
+    let (code, _, err) = run(&args(
+        &quick_path(),
+        &runs,
+        &out,
+        &["--target-rate", "1000", "--target-run", "run9"],
+    ));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--target-run run9: no such run (have: run1, run2, run3, run4)"),
+        "{err}"
+    );
 }

@@ -16,6 +16,9 @@ pub struct SweepPoint {
     pub inflow_rate_per_s: f64,
     /// Mean particle kinetic energy over the run's analysis window, J.
     pub mean_ke_j: f64,
+    /// Input mode of Fig. 3 (2 bed plus inflow, 3 inflow only; 0 unknown).
+    #[serde(default)]
+    pub input_mode: u8,
 }
 
 /// The fitted v = a E^b n^c with its quality.
@@ -38,7 +41,21 @@ pub struct PowerLawFit {
     /// Coefficient of determination of v itself.
     pub r2_linear: f64,
     pub n_points: usize,
+    /// Residual degrees of freedom, n_points - 3.
+    #[serde(default)]
+    pub dof: usize,
+    /// 2-norm condition number of the regressors [ln E, ln n], centred and scaled to unit
+    /// length: sqrt((1 + |r|) / (1 - |r|)) for their correlation r; 1 for a balanced factorial
+    /// design. Above ILL_CONDITIONED (|r| > 0.98) b and c trade off against each other.
+    #[serde(default)]
+    pub condition_number: f64,
+    /// Why the fit should not be trusted far, in words (empty when none applies).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
+
+/// Condition number above which b and c count as confounded (|r| > 0.98).
+pub const ILL_CONDITIONED: f64 = 10.0;
 
 impl PowerLawFit {
     /// Eq. (34): the compensated inlet speed for a mean particle energy `e_j` at inflow rate
@@ -116,6 +133,46 @@ pub fn fit_power_law(points: &[SweepPoint]) -> Result<PowerLawFit, CalibrationEr
     let s2 = if n > 3 { ss_res / (n - 3) as f64 } else { 0.0 };
     let se = |j: usize| (s2 * inv[(j, j)]).max(0.0).sqrt();
     let r2 = |res: f64, tot: f64| if tot > 0.0 { 1.0 - res / tot } else { 1.0 };
+    // Centred and unit-length regressors: the intercept's own collinearity with ln E (which
+    // sits near -20) says nothing about how well b and c are separated.
+    let centred = DMatrix::from_fn(n, 2, |i, j| x[(i, j + 1)] - x.column(j + 1).mean());
+    let scaled = DMatrix::from_fn(n, 2, |i, j| centred[(i, j)] / centred.column(j).norm());
+    let sv = scaled.singular_values();
+    let condition_number = sv.max() / sv.min().max(f64::MIN_POSITIVE);
+    let dof = n - 3;
+    let (b, c) = (beta[1], beta[2]);
+    let r2_log = r2(ss_res, ss_tot);
+    let mut warnings = Vec::new();
+    if dof == 0 {
+        warnings.push(
+            "3 points for 3 coefficients: the fit passes through every point, its residuals are \
+             zero by construction and its standard errors are undefined (reported as 0)"
+                .to_string(),
+        );
+    } else if dof < 3 {
+        warnings.push(format!(
+            "only {dof} residual degree(s) of freedom: the standard errors rest on {dof} number(s)"
+        ));
+    }
+    if condition_number > ILL_CONDITIONED {
+        warnings.push(format!(
+            "ill-conditioned: condition number {condition_number:.1} > {ILL_CONDITIONED} \
+             (ln E nearly a linear function of ln n over the sweep); b and c trade off"
+        ));
+    }
+    for (name, v, e) in [("b", b, se(1)), ("c", c, se(2))] {
+        if dof > 0 && e > 0.5 * v.abs() {
+            warnings.push(format!(
+                "{name} = {v:.4} +/- {e:.4}: not determined to better than 50 %"
+            ));
+        }
+    }
+    if dof > 0 && r2_log < 0.9 {
+        warnings.push(format!(
+            "the power law explains only {:.1} % of the variance of ln v",
+            100.0 * r2_log.max(0.0)
+        ));
+    }
     Ok(PowerLawFit {
         form: "v_iC = a * E^b * n_tC^c  (least squares on ln v; E mean particle KE in J, n_tC in 1/s, v in m/s)".into(),
         a: beta[0].exp(),
@@ -126,8 +183,11 @@ pub fn fit_power_law(points: &[SweepPoint]) -> Result<PowerLawFit, CalibrationEr
         se_c: se(2),
         rms_residual_log: (ss_res / n as f64).sqrt(),
         residuals_log: res,
-        r2_log: r2(ss_res, ss_tot),
+        r2_log,
         r2_linear: r2(ss_res_lin, ss_tot_lin),
         n_points: n,
+        dof,
+        condition_number,
+        warnings,
     })
 }

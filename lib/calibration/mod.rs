@@ -6,7 +6,9 @@ pub mod equations;
 pub mod fit;
 pub mod output;
 pub mod pipeline;
+pub mod rebase;
 pub mod scenario;
+pub mod sweep;
 pub mod table3;
 
 pub use equations::{

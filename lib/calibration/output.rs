@@ -22,6 +22,9 @@ pub struct RunInput {
     /// Mean particle kinetic energy, J (Eq. 32 over the particle count).
     pub mean_ke_j: f64,
     pub inlet_speed_m_s: f64,
+    /// Input mode of Fig. 3 (0 unknown).
+    #[serde(default)]
+    pub input_mode: u8,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -57,6 +60,21 @@ pub struct CompensatedSpeed {
     pub target_mean_ke_j: f64,
     /// Eq. (34) evaluated with the fit, m/s.
     pub inlet_speed_m_s: f64,
+    /// Which fit gave it: "all points" or "input mode <m>".
+    #[serde(default)]
+    pub fit: String,
+}
+
+/// The Eq. (34) fit of the points of one input mode (when the sweep has several): the mean
+/// energy per particle of a bed-plus-inflow run includes the resting bed, that of an
+/// inflow-only run does not, so the two follow different laws.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ModeFit {
+    pub input_mode: u8,
+    pub fit: Option<PowerLawFit>,
+    /// Why there is no fit (too few points, no spread).
+    #[serde(default)]
+    pub note: String,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -64,8 +82,22 @@ pub struct CalibrationReport {
     pub scenario: ScenarioSummary,
     pub runs: Vec<RunCalibration>,
     pub sweep: Vec<SweepPoint>,
+    /// Fit over all points, whatever their mode.
     pub fit: Option<PowerLawFit>,
+    /// One fit per input mode, when the sweep has more than one.
+    #[serde(default)]
+    pub fits_by_mode: Vec<ModeFit>,
     pub target: Option<CompensatedSpeed>,
+    /// Runs of the sweep that stopped on a numerical error and are left out of everything above.
+    #[serde(default)]
+    pub failed_runs: Vec<FailedRun>,
+}
+
+/// A sweep run that stopped on a numerical error (its `failed` file, written by make calibrate).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct FailedRun {
+    pub name: String,
+    pub reason: String,
 }
 
 /// Eqs. (26)-(30) for each run under the snowfall scenario.
@@ -123,27 +155,55 @@ pub fn write_calibration_toml(r: &CalibrationReport, path: &Path) -> Result<(), 
     std::fs::write(path, format!("{header}{text}")).map_err(|e| io_err(path)(e.to_string()))
 }
 
-/// calibration.csv: one row per sweep point with the fitted speed and log residual.
+/// calibration.csv: one row per sweep point with its input mode, the fitted speed and log
+/// residual of the fit over all points and of its mode's fit.
 pub fn write_calibration_csv(r: &CalibrationReport, path: &Path) -> Result<(), CalibrationError> {
     let mut text = String::new();
+    let head = |label: &str, fit: &PowerLawFit| {
+        format!(
+            "# {label}: {}: a = {:.6e}, b = {:.6}, c = {:.6}, R^2(ln v) = {:.6}, rms ln residual = {:.4e}, condition number = {:.1}\n",
+            fit.form, fit.a, fit.b, fit.c, fit.r2_log, fit.rms_residual_log, fit.condition_number
+        )
+    };
     if let Some(fit) = &r.fit {
-        text.push_str(&format!(
-            "# {}: a = {:.6e}, b = {:.6}, c = {:.6}, R^2(ln v) = {:.6}\n",
-            fit.form, fit.a, fit.b, fit.c, fit.r2_log
-        ));
+        text.push_str(&head("all points", fit));
     }
-    text.push_str("inlet_speed_m_s,inflow_rate_per_s,mean_ke_j,fitted_speed_m_s,residual_log\n");
+    for m in &r.fits_by_mode {
+        match &m.fit {
+            Some(f) => text.push_str(&head(&format!("input mode {}", m.input_mode), f)),
+            None => text.push_str(&format!(
+                "# input mode {}: no fit: {}\n",
+                m.input_mode, m.note
+            )),
+        }
+    }
+    text.push_str(
+        "input_mode,inlet_speed_m_s,inflow_rate_per_s,mean_ke_j,fitted_speed_m_s,residual_log,\
+         mode_fitted_speed_m_s,mode_residual_log\n",
+    );
+    let cell = |fit: Option<&PowerLawFit>, p: &SweepPoint, k: Option<usize>| match (fit, k) {
+        (Some(f), Some(k)) => (
+            format!("{:.6}", f.inlet_speed(p.mean_ke_j, p.inflow_rate_per_s)),
+            format!("{:.6e}", f.residuals_log.get(k).copied().unwrap_or(0.0)),
+        ),
+        _ => (String::new(), String::new()),
+    };
     for (i, p) in r.sweep.iter().enumerate() {
-        let (fv, res) = match &r.fit {
-            Some(fit) => (
-                format!("{:.6}", fit.inlet_speed(p.mean_ke_j, p.inflow_rate_per_s)),
-                format!("{:.6e}", fit.residuals_log.get(i).copied().unwrap_or(0.0)),
-            ),
-            None => (String::new(), String::new()),
-        };
+        let (fv, res) = cell(r.fit.as_ref(), p, Some(i));
+        let mode_fit = r
+            .fits_by_mode
+            .iter()
+            .find(|m| m.input_mode == p.input_mode)
+            .and_then(|m| m.fit.as_ref());
+        // Index of this point among its mode's points, the order the mode fit saw them in.
+        let k = r.sweep[..i]
+            .iter()
+            .filter(|q| q.input_mode == p.input_mode)
+            .count();
+        let (mfv, mres) = cell(mode_fit, p, Some(k));
         text.push_str(&format!(
-            "{:.6},{:.6},{:.6e},{fv},{res}\n",
-            p.inlet_speed_m_s, p.inflow_rate_per_s, p.mean_ke_j
+            "{},{:.6},{:.6},{:.6e},{fv},{res},{mfv},{mres}\n",
+            p.input_mode, p.inlet_speed_m_s, p.inflow_rate_per_s, p.mean_ke_j
         ));
     }
     std::fs::write(path, text).map_err(|e| io_err(path)(e.to_string()))
@@ -170,13 +230,27 @@ pub fn plot_calibration(
         .unwrap_or_else(|| "calibration".into());
     let rate_stem = stem.with_file_name(format!("{name}-rate"));
     let speed_stem = stem.with_file_name(format!("{name}-speed"));
+    let mut modes: Vec<u8> = r.sweep.iter().map(|p| p.input_mode).collect();
+    modes.sort_unstable();
+    modes.dedup();
+    let which = match modes.as_slice() {
+        [0] => String::new(),
+        [m] => format!(", input mode {m}"),
+        ms => format!(
+            ", input modes {} pooled",
+            ms.iter()
+                .map(|m| m.to_string())
+                .collect::<Vec<_>>()
+                .join("+")
+        ),
+    };
     let mut by_rate = LineChart::new(
-        "Mean particle kinetic energy vs inflow rate",
+        &format!("Mean particle kinetic energy vs inflow rate{which}"),
         "inflow rate n_tC (1/s)",
         "mean particle KE (J)",
     );
     let mut by_speed = LineChart::new(
-        "Mean particle kinetic energy vs inlet speed",
+        &format!("Mean particle kinetic energy vs inlet speed{which}"),
         "inlet speed v_b (m/s)",
         "mean particle KE (J)",
     );

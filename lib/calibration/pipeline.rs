@@ -4,7 +4,7 @@
 use super::fit::{fit_power_law, SweepPoint};
 use super::output::{
     calibrate_runs, plot_calibration, write_calibration_csv, write_calibration_toml,
-    CalibrationReport, CompensatedSpeed, RunInput,
+    CalibrationReport, CompensatedSpeed, ModeFit, RunInput,
 };
 use super::scenario::Snowfall;
 use super::CalibrationError;
@@ -53,6 +53,35 @@ pub fn calibrate(
     } else {
         Some(fit_power_law(sweep)?)
     };
+    let mut modes: Vec<u8> = sweep.iter().map(|p| p.input_mode).collect();
+    modes.sort_unstable();
+    modes.dedup();
+    let fits_by_mode: Vec<ModeFit> = if modes.len() > 1 {
+        modes
+            .iter()
+            .map(|&m| {
+                let pts: Vec<SweepPoint> = sweep
+                    .iter()
+                    .filter(|p| p.input_mode == m)
+                    .copied()
+                    .collect();
+                match fit_power_law(&pts) {
+                    Ok(f) => ModeFit {
+                        input_mode: m,
+                        fit: Some(f),
+                        note: String::new(),
+                    },
+                    Err(e) => ModeFit {
+                        input_mode: m,
+                        fit: None,
+                        note: e.to_string(),
+                    },
+                }
+            })
+            .collect()
+    } else {
+        vec![]
+    };
     let target = match (&cfg.target, &fit) {
         (None, _) => None,
         (Some(_), None) => {
@@ -60,13 +89,13 @@ pub fn calibrate(
                 "a compensation target needs a sweep to fit Eq. (34)".into(),
             ))
         }
-        (Some(t), Some(f)) => {
-            let e = match &t.energy {
-                TargetEnergy::Given { mean_ke_j } => *mean_ke_j,
+        (Some(t), Some(pooled)) => {
+            let (e, mode) = match &t.energy {
+                TargetEnergy::Given { mean_ke_j } => (*mean_ke_j, None),
                 TargetEnergy::FromRun { run } => runs
                     .iter()
                     .find(|r| &r.name == run)
-                    .map(|r| r.mean_ke_j)
+                    .map(|r| (r.mean_ke_j, Some(r.input_mode)))
                     .ok_or_else(|| {
                         CalibrationError::Input(format!(
                             "target energy from run '{run}': no such run (have: {})",
@@ -83,10 +112,21 @@ pub fn calibrate(
                     t.inflow_rate_per_s
                 )));
             }
+            // Principle 3 compares energies within one transport mode: use the reference run's
+            // mode fit when there is one.
+            let (f, which) = match fits_by_mode
+                .iter()
+                .find(|m| Some(m.input_mode) == mode)
+                .and_then(|m| m.fit.as_ref())
+            {
+                Some(f) => (f, format!("input mode {}", mode.unwrap_or(0))),
+                None => (pooled, "all points".to_string()),
+            };
             Some(CompensatedSpeed {
                 target_rate_per_s: t.inflow_rate_per_s,
                 target_mean_ke_j: e,
                 inlet_speed_m_s: f.inlet_speed(e, t.inflow_rate_per_s),
+                fit: which,
             })
         }
     };
@@ -95,7 +135,9 @@ pub fn calibrate(
         runs: cal,
         sweep: sweep.to_vec(),
         fit,
+        fits_by_mode,
         target,
+        failed_runs: vec![],
     })
 }
 
@@ -115,8 +157,37 @@ pub fn write_outputs(
     write_calibration_csv(report, &csv_path)?;
     let mut out = vec![toml_path, csv_path];
     if !report.sweep.is_empty() {
-        let (a, b) = plot_calibration(report, &out_dir.join("calibration"))?;
+        // The target is drawn on the charts of the fit that gave it.
+        let pooled_target = report
+            .target
+            .as_ref()
+            .filter(|t| t.fit == "all points" || t.fit.is_empty());
+        let pooled = CalibrationReport {
+            target: pooled_target.cloned(),
+            ..report.clone()
+        };
+        let (a, b) = plot_calibration(&pooled, &out_dir.join("calibration"))?;
         out.extend([a.svg, a.png, b.svg, b.png]);
+        for m in &report.fits_by_mode {
+            let label = format!("input mode {}", m.input_mode);
+            let sub = CalibrationReport {
+                sweep: report
+                    .sweep
+                    .iter()
+                    .filter(|p| p.input_mode == m.input_mode)
+                    .copied()
+                    .collect(),
+                fit: m.fit.clone(),
+                fits_by_mode: vec![],
+                target: report.target.clone().filter(|t| t.fit == label),
+                ..report.clone()
+            };
+            let (a, b) = plot_calibration(
+                &sub,
+                &out_dir.join(format!("calibration-m{}", m.input_mode)),
+            )?;
+            out.extend([a.svg, a.png, b.svg, b.png]);
+        }
     }
     Ok(out)
 }

@@ -12,7 +12,7 @@
 //! calibration-speed.svg/png (with a sweep), renamed into place once all are complete.
 
 use super::profile::Staging;
-use crate::calibration::output::RunInput;
+use crate::calibration::output::{FailedRun, RunInput};
 use crate::calibration::pipeline::{
     calibrate, write_outputs, CalibrationConfig, CompensationTarget, TargetEnergy,
 };
@@ -40,6 +40,8 @@ pub struct CalibrateOptions {
     /// Mean particle energy to keep, J (default: the run of `scene`, else the sweep run with the
     /// lowest inflow rate).
     pub target_energy: Option<f64>,
+    /// Run whose mean particle energy the compensated speed keeps (by directory name).
+    pub target_run: Option<String>,
     pub window_fraction: f64,
     pub quiet: bool,
     pub dry_run: bool,
@@ -129,6 +131,37 @@ fn first_difference(a: &toml::Value, b: &toml::Value) -> Option<String> {
         })
 }
 
+/// A run's name: its directory's, or for the chain's usual `<case>/run` layout the case's.
+pub fn run_name(dir: &Path) -> String {
+    let base = |p: &Path| p.file_name().map(|s| s.to_string_lossy().into_owned());
+    match base(dir) {
+        Some(n) if n == "run" => dir.parent().and_then(base).unwrap_or(n),
+        Some(n) => n,
+        None => dir.display().to_string(),
+    }
+}
+
+/// File a sweep run holds when its coupled stage stopped on a numerical error (`make calibrate`
+/// writes the stage's message there); such a run is reported and left out.
+pub const FAILED_MARKER: &str = "failed";
+
+/// The failure of a run directory that holds a `failed` marker: its name and the error line.
+pub fn failed_run(dir: &Path) -> Option<FailedRun> {
+    let text = std::fs::read_to_string(dir.join(FAILED_MARKER)).ok()?;
+    let reason = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .find(|l| l.contains("error"))
+        .or_else(|| text.lines().map(str::trim).find(|l| !l.is_empty()))
+        .unwrap_or("stopped on a numerical error (empty message)")
+        .to_string();
+    Some(FailedRun {
+        name: run_name(dir),
+        reason,
+    })
+}
+
 /// Read one run directory: its latest checkpoint, its scene and its diagnostics.
 pub fn read_run(
     dir: &Path,
@@ -186,10 +219,7 @@ pub fn read_run(
     let mean_ke_j = window_mean(t, ke, window_fraction)
         .map_err(|e| bad(&file, format!("/diagnostics: {e}")))?;
     let mode = scene.couple.input_mode;
-    let name = dir
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| dir.display().to_string());
+    let name = run_name(dir);
     let t_run_s = if clock.time_s > 0.0 {
         clock.time_s
     } else {
@@ -436,9 +466,24 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
                 "--target-energy needs --target-rate (the rate the energy is to be kept at)",
             ));
         }
+        if o.target_run.is_some() {
+            return Err(StageError::bad_input(
+                "--target-energy and --target-run both give the energy to keep; give one",
+            ));
+        }
+    }
+    if o.target_run.is_some() && o.target_rate.is_none() {
+        return Err(StageError::bad_input(
+            "--target-run needs --target-rate (the rate its energy is to be kept at)",
+        ));
     }
     let mut runs = Vec::with_capacity(o.runs.len());
+    let mut failed = Vec::new();
     for d in &o.runs {
+        if let Some(f) = failed_run(d) {
+            failed.push(f);
+            continue;
+        }
         let r = read_run(d, &scene, o.window_fraction)?;
         if let Some(prev) = runs.iter().find(|p: &&RunSummary| p.name == r.name) {
             return Err(bad(
@@ -462,6 +507,7 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
             inlet_speed_m_s: r.inlet_speed_m_s,
             inflow_rate_per_s: r.inflow_rate_per_s,
             mean_ke_j: r.mean_ke_j,
+            input_mode: r.input_mode,
         })
         .collect();
     let target = match o.target_rate {
@@ -470,6 +516,19 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
             inflow_rate_per_s: rate,
             energy: match o.target_energy {
                 Some(e) => TargetEnergy::Given { mean_ke_j: e },
+                None if o.target_run.is_some() => {
+                    let name = o.target_run.clone().unwrap_or_default();
+                    if !runs.iter().any(|r| r.name == name) {
+                        return Err(StageError::bad_input(format!(
+                            "--target-run {name}: no such run (have: {})",
+                            runs.iter()
+                                .map(|r| r.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )));
+                    }
+                    TargetEnergy::FromRun { run: name }
+                }
                 None => TargetEnergy::FromRun {
                     run: reference_run(&scene, &runs)
                         .ok_or_else(|| {
@@ -503,6 +562,12 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
                 r.n0.map(|n| format!("{n:.0}")).unwrap_or_else(|| "-".into()),
                 r.n_c,
                 r.mean_ke_j
+            );
+        }
+        for f in &failed {
+            println!(
+                "  {}: LEFT OUT, the coupled run failed: {}",
+                f.name, f.reason
             );
         }
         print_scene_figures(
@@ -569,9 +634,11 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
             t_run_s: r.t_run_s,
             mean_ke_j: r.mean_ke_j,
             inlet_speed_m_s: r.inlet_speed_m_s,
+            input_mode: r.input_mode,
         })
         .collect();
-    let report = calibrate(&cfg, &inputs, &use_sweep).map_err(StageError::bad_input)?;
+    let mut report = calibrate(&cfg, &inputs, &use_sweep).map_err(StageError::bad_input)?;
+    report.failed_runs = failed;
     let staging = Staging::new(&o.output, "calibrate")?;
     let staged = write_outputs(&report, staging.path()).map_err(|e| StageError {
         code: 1,
@@ -579,16 +646,31 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
     })?;
     let written = staging.publish(&staged)?;
     if !o.quiet {
-        if let Some(f) = &report.fit {
+        let show = |label: &str, f: &crate::calibration::PowerLawFit| {
             println!(
-                "Eq. (34) fit: v = {:.6e} E^{:.4} n^{:.4} (R^2 of ln v {:.5}, rms log residual {:.3e}, {} points)",
-                f.a, f.b, f.c, f.r2_log, f.rms_residual_log, f.n_points
+                "Eq. (34) fit, {label}: v = {:.6e} E^{:.4} n^{:.4} (+/- {:.4}, {:.4}; R^2 of ln v {:.5}, rms log residual {:.3e}, {} points, condition number {:.1})",
+                f.a, f.b, f.c, f.se_b, f.se_c, f.r2_log, f.rms_residual_log, f.n_points, f.condition_number
             );
+            for w in &f.warnings {
+                println!("  warning: {w}");
+            }
+        };
+        if let Some(f) = &report.fit {
+            show("all points", f);
+        }
+        for m in &report.fits_by_mode {
+            match &m.fit {
+                Some(f) => show(&format!("input mode {}", m.input_mode), f),
+                None => println!(
+                    "Eq. (34) fit, input mode {}: none ({})",
+                    m.input_mode, m.note
+                ),
+            }
         }
         if let Some(t) = &report.target {
             println!(
-                "compensated inlet speed for n_tC = {} /s keeping {:.4e} J: v_b = {:.3} m/s",
-                t.target_rate_per_s, t.target_mean_ke_j, t.inlet_speed_m_s
+                "compensated inlet speed for n_tC = {} /s keeping {:.4e} J ({} fit): v_b = {:.3} m/s",
+                t.target_rate_per_s, t.target_mean_ke_j, t.fit, t.inlet_speed_m_s
             );
         }
         for f in &written {

@@ -89,6 +89,7 @@ fn calibration_snowfall_scenario_and_runs() {
             t_run_s: 19.8,
             mean_ke_j: 1e-7,
             inlet_speed_m_s: 24.0,
+            input_mode: 3,
         },
         RunInput {
             name: "case1".into(),
@@ -97,6 +98,7 @@ fn calibration_snowfall_scenario_and_runs() {
             t_run_s: 1.0,
             mean_ke_j: 1e-7,
             inlet_speed_m_s: 24.0,
+            input_mode: 1,
         },
     ];
     let (summary, cal) = calibrate_runs(&s, per_m, &runs).unwrap();

@@ -199,7 +199,12 @@ fn calibration_sweep_bad_plans_name_file_key_value_and_allowed() {
         (
             "inlet_speeds_m_s = [12.0, 18.0]",
             "inlet_speeds_m_s = [12.0, 180.0]",
-            &["m2-v180-n2000", "inlet.reference_speed_m_s", "[0, 100]"],
+            &[
+                "inlet_speeds_m_s = [12, 180]",
+                "m2-v180-n2000",
+                "inlet.reference_speed_m_s",
+                "[0, 100]",
+            ],
         ),
         (
             "end_time_s = 0.03",

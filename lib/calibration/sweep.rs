@@ -18,7 +18,7 @@
 //! window_fraction = 0.5         # optional
 //! ```
 
-use crate::scene::Scene;
+use crate::scene::{Scene, SceneError};
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -287,9 +287,27 @@ impl SweepPlan {
         for p in &plan.points {
             let text = plan.point_scene(p)?;
             Scene::parse(&text, Path::new(&format!("<point {}>", p.id))).map_err(|e| {
+                // Name the plan key behind the scene key that was refused, when there is one.
+                let (key, value) = match &e {
+                    SceneError::Range { key, .. } => match key.as_str() {
+                        "inlet.reference_speed_m_s" => {
+                            ("inlet_speeds_m_s", list(&plan.spec.inlet_speeds_m_s))
+                        }
+                        "couple.inflow_rate_per_s" => {
+                            ("inflow_rates_per_s", list(&plan.spec.inflow_rates_per_s))
+                        }
+                        "couple.end_time_s" => ("end_time_s", short(plan.spec.end_time_s)),
+                        "couple.checkpoint_interval_s" => (
+                            "checkpoint_interval_s",
+                            short(plan.spec.checkpoint_interval_s),
+                        ),
+                        _ => ("", String::new()),
+                    },
+                    _ => ("", String::new()),
+                };
                 err(
-                    "",
-                    String::new(),
+                    key,
+                    value,
                     format!("point {} does not make a valid scene: {e}", p.id),
                 )
             })?;

@@ -1,15 +1,24 @@
-//! The force kernel: per-pair contact evaluation in parallel (each pair writes only its own
-//! slot), then a per-particle gather over its pairs in partner-id order plus its wall contacts.
-//! No floating-point reduction depends on the thread count.
+//! The force kernel, two passes over the particles in fixed chunks (DESIGN §3):
+//! 1. owner pass: each particle evaluates the pairs it owns (partners with a larger id) in
+//!    partner-id order, sums their force and torque on itself, and stores the reaction on the
+//!    partner in the pair's own slot;
+//! 2. gather pass: each particle adds the reactions of the pairs where it is the partner, in
+//!    owner-id order, then its wall contacts in wall order, and takes the closing half kick.
+//! Every sum has an order fixed by ids, so no floating-point result depends on the thread count,
+//! the list's build time or the array order. Each pass writes only slots its chunk owns.
 
 use rayon::prelude::*;
 
-use super::contact::{ContactInput, ContactLaw, ContactOutput};
+use super::contact::{ContactInput, ContactLaw};
 use super::material::{effective, MaterialTable};
-use super::neighbours::{NeighbourList, WallHistory};
+use super::neighbours::{NeighbourList, Reaction, SyncPtr, WallHistory};
 use super::particles::Particles;
 use super::vec3::{add, cross, scale, sub, V3};
 use super::walls::{Domain, Wall};
+
+/// Particles per task: large enough that rayon's per-task cost is small against ~100 us of
+/// work, small enough that two threads share a 20,000-grain bed evenly.
+const CHUNK: usize = 512;
 
 /// The deepest overlap found in one evaluation, relative to the smaller radius.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -31,17 +40,383 @@ fn peak_max(a: OverlapPeak, b: OverlapPeak) -> OverlapPeak {
 }
 
 /// The closing half kick of velocity Verlet, fused into the gather so that the particle arrays
-/// are streamed once per step: gravity `g` [m/s^2], half step `h` [s], and the per-particle
-/// kinetic energies out (length N).
-pub struct FusedKick<'a> {
+/// are streamed once per step: gravity `g` [m/s^2] and half step `h` [s].
+#[derive(Clone, Copy, Debug)]
+pub struct FusedKick {
     pub h: f64,
     pub g: V3,
-    pub ke: &'a mut [f64],
+}
+
+/// Unchecked read of `s[i]`.
+///
+/// SAFETY (callers): `i` comes from the neighbour list, whose indices are built from the current
+/// particle arrays at each rebuild, and the list is rebuilt whenever the arrays change length
+/// or order (insertion, removal, import, the cell-order permutation); `compute_forces` checks
+/// that the list was built for this particle count.
+#[inline(always)]
+unsafe fn at<T: Copy>(s: &[T], i: usize) -> T {
+    debug_assert!(i < s.len());
+    *s.get_unchecked(i)
+}
+
+/// Read-only inputs shared by the chunks of both passes.
+struct Kernel<'a, L: ContactLaw> {
+    law: &'a L,
+    id: &'a [u64],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    inv_inertia: &'a [f64],
+    material: &'a [u16],
+    pos: &'a [V3],
+    f_ext: &'a [V3],
+    walls: &'a [Wall],
+    mats: &'a MaterialTable,
+    domain: Domain,
+    dt: f64,
+}
+
+/// Per-pair arrays written by pass 1, each slot by the task holding the pair's owner.
+#[derive(Clone, Copy)]
+struct PairSlots {
+    hist: SyncPtr<V3>,
+    touching: SyncPtr<bool>,
+    reaction: SyncPtr<Reaction>,
+}
+unsafe impl Send for PairSlots {}
+unsafe impl Sync for PairSlots {}
+
+/// Mutable per-particle slices of one pass-2 chunk.
+struct GatherChunk<'c> {
+    base: usize,
+    force: &'c mut [V3],
+    torque: &'c mut [V3],
+    vel: &'c mut [V3],
+    omega: &'c mut [V3],
+    ke: &'c mut [f64],
+    wall_hist: &'c mut [V3],
+    wall_touching: &'c mut [bool],
+}
+
+impl<L: ContactLaw> Kernel<'_, L> {
+    /// Pass 1 over particles `base..base + fc.len()`: the pairs they own; their partial sums
+    /// into `fc`, `tc`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn owner_chunk(
+        &self,
+        base: usize,
+        fc: &mut [V3],
+        tc: &mut [V3],
+        vel: &[V3],
+        omega: &[V3],
+        own: &[u32],
+        pb: &[u32],
+        slots: PairSlots,
+    ) -> OverlapPeak {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.owner_chunk_avx2(base, fc, tc, vel, omega, own, pb, slots) };
+        }
+        self.owner_chunk_impl(base, fc, tc, vel, omega, own, pb, slots)
+    }
+
+    /// `owner_chunk` compiled with AVX2 (three-operand instructions: fewer register copies).
+    /// No FMA: the results are those of the baseline build bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[allow(clippy::too_many_arguments)]
+    #[target_feature(enable = "avx2")]
+    unsafe fn owner_chunk_avx2(
+        &self,
+        base: usize,
+        fc: &mut [V3],
+        tc: &mut [V3],
+        vel: &[V3],
+        omega: &[V3],
+        own: &[u32],
+        pb: &[u32],
+        slots: PairSlots,
+    ) -> OverlapPeak {
+        self.owner_chunk_impl(base, fc, tc, vel, omega, own, pb, slots)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn owner_chunk_impl(
+        &self,
+        base: usize,
+        fc: &mut [V3],
+        tc: &mut [V3],
+        vel: &[V3],
+        omega: &[V3],
+        own: &[u32],
+        pb: &[u32],
+        slots: PairSlots,
+    ) -> OverlapPeak {
+        let (pos, radius, mass, inv_inertia, material) = (
+            self.pos,
+            self.radius,
+            self.mass,
+            self.inv_inertia,
+            self.material,
+        );
+        let dt = self.dt;
+        let mut peak = OverlapPeak::default();
+        for (l, (fo, to)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
+            let i = base + l;
+            let (xi, ri, vi, wi) = (pos[i], radius[i], vel[i], omega[i]);
+            let (mi, iii, mati) = (mass[i], inv_inertia[i], material[i] as usize);
+            let mut fs: V3 = [0.0; 3];
+            let mut ts: V3 = [0.0; 3];
+            for k in own[i] as usize..own[i + 1] as usize {
+                // SAFETY: k < np (own_start is a prefix sum ending at np); j < n (see `at`).
+                // Pair slots k of particle i's range are written only here, by the one task
+                // that holds particle i.
+                unsafe {
+                    let j = at(pb, k) as usize;
+                    let q = at(pos, j);
+                    let dx = xi[0] - q[0];
+                    let dy = self.domain.min_image_y(xi[1] - q[1]);
+                    let dz = xi[2] - q[2];
+                    let d2 = dx * dx + dy * dy + dz * dz;
+                    let rj = at(radius, j);
+                    let rs = ri + rj;
+                    let t = &mut *slots.touching.get().add(k);
+                    if d2 >= rs * rs || d2 == 0.0 {
+                        // Contact ended (or never began): forget the history. Written only on
+                        // change, as most listed pairs stay apart.
+                        if *t {
+                            *slots.hist.get().add(k) = [0.0; 3];
+                            *slots.reaction.get().add(k) = Reaction::default();
+                            *t = false;
+                        }
+                        continue;
+                    }
+                    let d = d2.sqrt();
+                    let inv = 1.0 / d;
+                    let nrm = [dx * inv, dy * inv, dz * inv];
+                    let delta = rs - d;
+                    let wj = at(omega, j);
+                    let arm = add(scale(wi, ri), scale(wj, rj));
+                    let v_rel = sub(sub(vi, at(vel, j)), cross(arm, nrm));
+                    let cin = ContactInput {
+                        n: nrm,
+                        delta,
+                        v_rel,
+                        w_rel: sub(wi, wj),
+                        r_i: ri,
+                        r_j: rj,
+                        r_star: effective(ri, rj),
+                        m_star: effective(mi, at(mass, j)),
+                        inv_inertia_i: iii,
+                        inv_inertia_j: at(inv_inertia, j),
+                        dt,
+                    };
+                    let pp = self.mats.pair(mati, at(material, j) as usize);
+                    let o = self.law.evaluate(&cin, pp, &mut *slots.hist.get().add(k));
+                    *t = true;
+                    fs = add(fs, o.force_i);
+                    ts = add(ts, o.torque_i);
+                    *slots.reaction.get().add(k) = Reaction {
+                        force: [-o.force_i[0], -o.force_i[1], -o.force_i[2]],
+                        torque: o.torque_j,
+                    };
+                    // The exact ratio (a division) only where it may beat the current peak;
+                    // the margin covers the rounding of the product, so the exact maximum
+                    // (ties by ids) is found in any processing order.
+                    let rmin = ri.min(rj);
+                    if delta >= peak.ratio * rmin * (1.0 - 1e-9) {
+                        let ratio = delta / rmin;
+                        peak = peak_max(
+                            peak,
+                            OverlapPeak {
+                                ratio,
+                                id_i: self.id[i],
+                                id_j: at(self.id, j),
+                            },
+                        );
+                    }
+                }
+            }
+            *fo = fs;
+            *to = ts;
+        }
+        peak
+    }
+
+    /// Pass 2 over one chunk: reactions of the pairs where the particle is b (owner-id order),
+    /// walls (index order), closing half kick.
+    #[inline(never)]
+    fn gather_chunk(
+        &self,
+        ch: GatherChunk<'_>,
+        nl: &NeighbourList,
+        nw: usize,
+        kick: Option<FusedKick>,
+    ) -> (OverlapPeak, KickSummary) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.gather_chunk_avx2(ch, nl, nw, kick) };
+        }
+        self.gather_chunk_impl(ch, nl, nw, kick)
+    }
+
+    /// `gather_chunk` compiled with AVX2, no FMA (bit-identical results).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn gather_chunk_avx2(
+        &self,
+        ch: GatherChunk<'_>,
+        nl: &NeighbourList,
+        nw: usize,
+        kick: Option<FusedKick>,
+    ) -> (OverlapPeak, KickSummary) {
+        self.gather_chunk_impl(ch, nl, nw, kick)
+    }
+
+    #[inline(always)]
+    fn gather_chunk_impl(
+        &self,
+        ch: GatherChunk<'_>,
+        nl: &NeighbourList,
+        nw: usize,
+        kick: Option<FusedKick>,
+    ) -> (OverlapPeak, KickSummary) {
+        let (bs, bp, reaction, reach) = (
+            &nl.b_start[..],
+            &nl.b_pairs[..],
+            &nl.reaction[..],
+            &nl.wall_reach[..],
+        );
+        let m = ch.force.len();
+        let base = ch.base;
+        // Chunk-local views of equal length, so that the loop below needs no bounds checks.
+        let bs = &bs[base..base + m + 1];
+        let reach = &reach[base..base + m];
+        let (mass, inv_inertia, f_ext) = (
+            &self.mass[base..base + m],
+            &self.inv_inertia[base..base + m],
+            &self.f_ext[base..base + m],
+        );
+        let (force, torque) = (&mut ch.force[..m], &mut ch.torque[..m]);
+        let (vel, omega, ke) = (&mut ch.vel[..m], &mut ch.omega[..m], &mut ch.ke[..m]);
+        let mut peak = OverlapPeak::default();
+        let mut sum = KickSummary::default();
+        for l in 0..m {
+            let i = base + l;
+            let mut fb: V3 = [0.0; 3];
+            let mut tb: V3 = [0.0; 3];
+            // Without a branch on `touching`: a pair not in contact holds a zero reaction
+            // (zeroed at the rebuild and when a contact ends), and adding +0.0 to a sum that
+            // starts at +0.0 leaves its bits unchanged.
+            for &k in &bp[bs[l] as usize..bs[l + 1] as usize] {
+                // SAFETY: b_pairs holds pair indices < np (built with the pair arrays).
+                unsafe {
+                    let r = at(reaction, k as usize);
+                    fb = add(fb, r.force);
+                    tb = add(tb, r.torque);
+                }
+            }
+            let mut fs = add(force[l], fb);
+            let mut ts = add(torque[l], tb);
+            let mut bits = reach[l];
+            if bits != 0 || self.walls.len() > 64 {
+                let whh = &mut ch.wall_hist[l * nw..(l + 1) * nw];
+                let wht = &mut ch.wall_touching[l * nw..(l + 1) * nw];
+                let (v, w) = (vel[l], omega[l]);
+                // Walls in index order: the reachable ones among the first 64, then any others.
+                while bits != 0 {
+                    let q = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    self.wall(i, q, v, w, whh, wht, &mut fs, &mut ts, &mut peak);
+                }
+                for q in 64..self.walls.len() {
+                    self.wall(i, q, v, w, whh, wht, &mut fs, &mut ts, &mut peak);
+                }
+            }
+            force[l] = fs;
+            torque[l] = ts;
+            if let Some(k) = kick {
+                let (v, w) = (&mut vel[l], &mut omega[l]);
+                let (mi, ii) = (mass[l], inv_inertia[l]);
+                half_kick(mi, ii, fs, f_ext[l], ts, k.g, k.h, v, w);
+                let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+                let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+                ke[l] = 0.5 * (mi * v2 + w2 / ii);
+                // A non-finite speed counts as infinite (`!(v2 <= MAX)` is true for NaN too);
+                // positions here are finite, as the drift removed any particle that left the
+                // domain. Ties go to the lower index (as in `KickSummary::merge`).
+                let s = if v2 <= f64::MAX { v2 } else { f64::INFINITY };
+                if s > sum.vmax2 || sum.imax == usize::MAX {
+                    sum.vmax2 = s;
+                    sum.imax = i;
+                }
+            }
+        }
+        (peak, sum)
+    }
+
+    /// Contact of particle i with wall q, added to `fs`, `ts`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn wall(
+        &self,
+        i: usize,
+        q: usize,
+        v: V3,
+        w: V3,
+        whh: &mut [V3],
+        wht: &mut [bool],
+        fs: &mut V3,
+        ts: &mut V3,
+        peak: &mut OverlapPeak,
+    ) {
+        let wall = &self.walls[q];
+        let r = self.radius[i];
+        let Some((nrm, delta)) = wall.contact(self.pos[i], r) else {
+            if wht[q] {
+                whh[q] = [0.0; 3];
+                wht[q] = false;
+            }
+            return;
+        };
+        let v_rel = sub(v, cross(scale(w, r), nrm));
+        let cin = ContactInput {
+            n: nrm,
+            delta,
+            v_rel,
+            w_rel: w,
+            r_i: r,
+            r_j: 0.0,
+            r_star: r,
+            m_star: self.mass[i],
+            inv_inertia_i: self.inv_inertia[i],
+            inv_inertia_j: 0.0,
+            dt: self.dt,
+        };
+        let pp = self
+            .mats
+            .pair(self.material[i] as usize, wall.material as usize);
+        let o = self.law.evaluate(&cin, pp, &mut whh[q]);
+        wht[q] = true;
+        *fs = add(*fs, o.force_i);
+        *ts = add(*ts, o.torque_i);
+        *peak = peak_max(
+            *peak,
+            OverlapPeak {
+                ratio: delta / r,
+                id_i: self.id[i],
+                id_j: u64::MAX - q as u64,
+            },
+        );
+    }
 }
 
 /// Evaluate all contact forces and torques into `parts.force` / `parts.torque`; with `kick`,
 /// also apply the closing half kick to each particle right after its force is complete (the
-/// same arithmetic as `World::kick(false)`, see [`half_kick_close`]).
+/// same arithmetic as the opening kick, see [`half_kick`]) and write its kinetic energy into
+/// `ke` (length N).
 #[allow(clippy::too_many_arguments)]
 pub fn compute_forces<L: ContactLaw>(
     law: &L,
@@ -52,8 +427,27 @@ pub fn compute_forces<L: ContactLaw>(
     mats: &MaterialTable,
     domain: &Domain,
     dt: f64,
-    kick: Option<FusedKick<'_>>,
+    kick: Option<FusedKick>,
+    ke: &mut [f64],
 ) -> (OverlapPeak, KickSummary) {
+    let n = parts.len();
+    if n == 0 {
+        return (OverlapPeak::default(), KickSummary::default());
+    }
+    let np = nl.pair_b.len();
+    assert!(
+        nl.own_start.len() == n + 1
+            && nl.b_start.len() == n + 1
+            && nl.wall_reach.len() == n
+            && nl.hist.len() == np
+            && nl.touching.len() == np
+            && nl.reaction.len() == np
+            && nl.b_pairs.len() == np
+            && ke.len() == n
+            && wh.n_walls >= walls.len().max(1)
+            && wh.hist.len() == n * wh.n_walls,
+        "neighbour list not built for the current particles"
+    );
     let Particles {
         id,
         radius,
@@ -68,184 +462,66 @@ pub fn compute_forces<L: ContactLaw>(
         f_ext,
         ..
     } = parts;
-    let (id, radius, mass, inv_inertia, material, pos, f_ext) = (
-        &*id,
-        &*radius,
-        &*mass,
-        &*inv_inertia,
-        &*material,
-        &*pos,
-        &*f_ext,
-    );
-    let (vel_r, omega_r) = (&*vel, &*omega);
+    let kern = Kernel {
+        law,
+        id,
+        radius,
+        mass,
+        inv_inertia,
+        material,
+        pos,
+        f_ext,
+        walls,
+        mats,
+        domain: *domain,
+        dt,
+    };
 
-    // Phase A: pairs.
-    let pa = &nl.pair_a;
-    let pb = &nl.pair_b;
-    let peak_pairs = nl
-        .hist
-        .par_iter_mut()
-        .zip(nl.touching.par_iter_mut())
-        .zip(nl.out.par_iter_mut())
-        .enumerate()
-        .with_min_len(2048)
-        .map(|(k, ((h, t), o))| {
-            let a = pa[k] as usize;
-            let b = pb[k] as usize;
-            let (p, q) = (pos[a], pos[b]);
-            let dx = p[0] - q[0];
-            let dy = domain.min_image_y(p[1] - q[1]);
-            let dz = p[2] - q[2];
-            let d2 = dx * dx + dy * dy + dz * dz;
-            let (ra, rb) = (radius[a], radius[b]);
-            let rs = ra + rb;
-            if d2 >= rs * rs || d2 == 0.0 {
-                // Contact ended (or never began): forget the history. Written only on change,
-                // as most listed pairs stay apart.
-                if *t {
-                    *h = [0.0; 3];
-                    *t = false;
-                }
-                return OverlapPeak::default();
-            }
-            let d = d2.sqrt();
-            let inv = 1.0 / d;
-            let n = [dx * inv, dy * inv, dz * inv];
-            let delta = rs - d;
-            let (wa, wb) = (omega_r[a], omega_r[b]);
-            let arm = add(scale(wa, ra), scale(wb, rb));
-            let v_rel = sub(sub(vel_r[a], vel_r[b]), cross(arm, n));
-            let c = ContactInput {
-                n,
-                delta,
-                v_rel,
-                w_rel: sub(wa, wb),
-                r_i: ra,
-                r_j: rb,
-                r_star: effective(ra, rb),
-                m_star: effective(mass[a], mass[b]),
-                inv_inertia_i: inv_inertia[a],
-                inv_inertia_j: inv_inertia[b],
-                dt,
-            };
-            let pp = mats.pair(material[a] as usize, material[b] as usize);
-            *o = law.evaluate(&c, pp, h);
-            *t = true;
-            OverlapPeak {
-                ratio: delta / ra.min(rb),
-                id_i: id[a],
-                id_j: id[b],
-            }
-        })
-        .reduce(OverlapPeak::default, peak_max);
+    // Pass 1: owned pairs.
+    let peak_pairs = {
+        let (vel, omega) = (&vel[..], &omega[..]);
+        let (own, pb) = (&nl.own_start[..], &nl.pair_b[..]);
+        let slots = PairSlots {
+            hist: SyncPtr(nl.hist.as_mut_ptr()),
+            touching: SyncPtr(nl.touching.as_mut_ptr()),
+            reaction: SyncPtr(nl.reaction.as_mut_ptr()),
+        };
+        let kern = &kern;
+        force
+            .par_chunks_mut(CHUNK)
+            .zip(torque.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(move |(c, (fc, tc))| {
+                kern.owner_chunk(c * CHUNK, fc, tc, vel, omega, own, pb, slots)
+            })
+            .reduce(OverlapPeak::default, peak_max)
+    };
 
-    // Phase B: gather per particle in partner-id order, then walls in wall order.
+    // Pass 2: reactions of the pairs where the particle is b, walls, closing kick.
     let nw = wh.n_walls;
-    let csr = &nl.csr;
-    let csr_start = &nl.csr_start;
-    let out = &nl.out;
-    let touching = &nl.touching;
-    let (h_kick, g, do_kick, ke) = match kick {
-        Some(k) => (k.h, k.g, true, k.ke),
-        None => (0.0, [0.0; 3], false, &mut [][..]),
-    };
-    let n = force.len();
-    let mut ke_none: Vec<f64> = Vec::new();
-    let ke: &mut [f64] = if do_kick {
-        ke
-    } else {
-        // Not streamed when there is no kick, but the zip needs N slots; allocated only then
-        // (at `prepare`, not per step).
-        ke_none.resize(n, 0.0);
-        &mut ke_none
-    };
+    let nl = &*nl;
+    let kern = &kern;
     let (peak_walls, summary) = force
-        .par_iter_mut()
-        .zip(torque.par_iter_mut())
-        .zip(wh.hist.par_chunks_mut(nw.max(1)))
-        .zip(wh.touching.par_chunks_mut(nw.max(1)))
-        .zip(vel.par_iter_mut())
-        .zip(omega.par_iter_mut())
-        .zip(ke.par_iter_mut())
+        .par_chunks_mut(CHUNK)
+        .zip(torque.par_chunks_mut(CHUNK))
+        .zip(vel.par_chunks_mut(CHUNK))
+        .zip(omega.par_chunks_mut(CHUNK))
+        .zip(ke.par_chunks_mut(CHUNK))
+        .zip(wh.hist.par_chunks_mut(CHUNK * nw))
+        .zip(wh.touching.par_chunks_mut(CHUNK * nw))
         .enumerate()
-        .with_min_len(512)
-        .map(|(i, ((((((f, tq), whh), wht), v), om), ke))| {
-            let mut fs: V3 = [0.0; 3];
-            let mut ts: V3 = [0.0; 3];
-            for &en in &csr[csr_start[i] as usize..csr_start[i + 1] as usize] {
-                let k = (en >> 1) as usize;
-                if !touching[k] {
-                    continue;
-                }
-                let o: &ContactOutput = &out[k];
-                if en & 1 == 0 {
-                    fs = add(fs, o.force_i);
-                    ts = add(ts, o.torque_i);
-                } else {
-                    fs = sub(fs, o.force_i);
-                    ts = add(ts, o.torque_j);
-                }
-            }
-            let mut peak = OverlapPeak::default();
-            for (q, wall) in walls.iter().enumerate() {
-                let Some((n, delta)) = wall.contact(pos[i], radius[i]) else {
-                    if nw > 0 {
-                        whh[q] = [0.0; 3];
-                        wht[q] = false;
-                    }
-                    continue;
-                };
-                let r = radius[i];
-                let w = *om;
-                let v_rel = sub(*v, cross(scale(w, r), n));
-                let c = ContactInput {
-                    n,
-                    delta,
-                    v_rel,
-                    w_rel: w,
-                    r_i: r,
-                    r_j: 0.0,
-                    r_star: r,
-                    m_star: mass[i],
-                    inv_inertia_i: inv_inertia[i],
-                    inv_inertia_j: 0.0,
-                    dt,
-                };
-                let pp = mats.pair(material[i] as usize, wall.material as usize);
-                let o = law.evaluate(&c, pp, &mut whh[q]);
-                wht[q] = true;
-                fs = add(fs, o.force_i);
-                ts = add(ts, o.torque_i);
-                peak = peak_max(
-                    peak,
-                    OverlapPeak {
-                        ratio: delta / r,
-                        id_i: id[i],
-                        id_j: u64::MAX - q as u64,
-                    },
-                );
-            }
-            *f = fs;
-            *tq = ts;
-            let s = if do_kick {
-                half_kick_close(
-                    i,
-                    mass[i],
-                    inv_inertia[i],
-                    fs,
-                    f_ext[i],
-                    ts,
-                    g,
-                    h_kick,
-                    pos[i],
-                    v,
-                    om,
-                    ke,
-                )
-            } else {
-                KickSummary::default()
+        .map(|(c, ((((((fc, tc), vc), oc), kc), hc), htc))| {
+            let ch = GatherChunk {
+                base: c * CHUNK,
+                force: fc,
+                torque: tc,
+                vel: vc,
+                omega: oc,
+                ke: kc,
+                wall_hist: hc,
+                wall_touching: htc,
             };
-            (peak, s)
+            kern.gather_chunk(ch, nl, nw, kick)
         })
         .reduce(
             || (OverlapPeak::default(), KickSummary::default()),
@@ -298,39 +574,5 @@ pub fn half_kick(m: f64, ii: f64, f: V3, fe: V3, t: V3, g: V3, h: f64, v: &mut V
     for c in 0..3 {
         v[c] += h * ((f[c] + fe[c]) * im + g[c]);
         w[c] += h * t[c] * ii;
-    }
-}
-
-/// The closing half kick with the monitors: largest speed (non-finite as infinity), and the
-/// particle's kinetic energy into `ke`.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-pub fn half_kick_close(
-    i: usize,
-    m: f64,
-    ii: f64,
-    f: V3,
-    fe: V3,
-    t: V3,
-    g: V3,
-    h: f64,
-    x: V3,
-    v: &mut V3,
-    w: &mut V3,
-    ke: &mut f64,
-) -> KickSummary {
-    half_kick(m, ii, f, fe, t, g, h, v, w);
-    let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    let fin = x[0].is_finite() && x[1].is_finite() && x[2].is_finite();
-    *ke = 0.5 * (m * v2 + w2 / ii);
-    KickSummary {
-        vmax2: if fin && v2.is_finite() {
-            v2
-        } else {
-            f64::INFINITY
-        },
-        imax: i,
-        ..KickSummary::default()
     }
 }

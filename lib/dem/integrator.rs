@@ -33,6 +33,114 @@ pub fn rayleigh_time_step(r_min_m: f64, density_kg_m3: f64, shear_modulus_pa: f6
         / (0.1631 * nu + 0.8766)
 }
 
+/// Constants of the opening half kick and drift.
+struct KickParams {
+    dt: f64,
+    h: f64,
+    g: V3,
+    dom: Domain,
+}
+
+impl KickParams {
+    /// Opening half kick and drift of one chunk, with its monitors (`ref_pos` empty: no list
+    /// yet, the displacement is infinite).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn kick_drift_chunk(
+        &self,
+        x: &mut [V3],
+        v: &mut [V3],
+        w: &mut [V3],
+        mass: &[f64],
+        inv_inertia: &[f64],
+        force: &[V3],
+        torque: &[V3],
+        f_ext: &[V3],
+        ref_pos: &[V3],
+    ) -> KickSummary {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe {
+                self.kick_drift_avx2(x, v, w, mass, inv_inertia, force, torque, f_ext, ref_pos)
+            };
+        }
+        self.kick_drift_impl(x, v, w, mass, inv_inertia, force, torque, f_ext, ref_pos)
+    }
+
+    /// `kick_drift_chunk` compiled with AVX2, no FMA (bit-identical results).
+    #[cfg(target_arch = "x86_64")]
+    #[allow(clippy::too_many_arguments)]
+    #[target_feature(enable = "avx2")]
+    unsafe fn kick_drift_avx2(
+        &self,
+        x: &mut [V3],
+        v: &mut [V3],
+        w: &mut [V3],
+        mass: &[f64],
+        inv_inertia: &[f64],
+        force: &[V3],
+        torque: &[V3],
+        f_ext: &[V3],
+        ref_pos: &[V3],
+    ) -> KickSummary {
+        self.kick_drift_impl(x, v, w, mass, inv_inertia, force, torque, f_ext, ref_pos)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn kick_drift_impl(
+        &self,
+        x: &mut [V3],
+        v: &mut [V3],
+        w: &mut [V3],
+        mass: &[f64],
+        inv_inertia: &[f64],
+        force: &[V3],
+        torque: &[V3],
+        f_ext: &[V3],
+        ref_pos: &[V3],
+    ) -> KickSummary {
+        let n = x.len();
+        // Equal lengths let the compiler drop the bounds checks below.
+        let (v, w, mass, inv_inertia) = (&mut v[..n], &mut w[..n], &mass[..n], &inv_inertia[..n]);
+        let (force, torque, f_ext) = (&force[..n], &torque[..n], &f_ext[..n]);
+        let dom = self.dom;
+        let mut s = KickSummary::default();
+        for i in 0..n {
+            half_kick(
+                mass[i],
+                inv_inertia[i],
+                force[i],
+                f_ext[i],
+                torque[i],
+                self.g,
+                self.h,
+                &mut v[i],
+                &mut w[i],
+            );
+            let xi = &mut x[i];
+            for c in 0..3 {
+                xi[c] += self.dt * v[i][c];
+            }
+            xi[1] = dom.wrap_y(xi[1]);
+            // NaN (a blown-up particle) compares false here: `outside` catches it.
+            s.outside |= !dom.contains(*xi);
+        }
+        if ref_pos.len() == n {
+            for (xi, r) in x.iter().zip(ref_pos) {
+                let dx = xi[0] - r[0];
+                let dy = dom.min_image_y(xi[1] - r[1]);
+                let dz = xi[2] - r[2];
+                s.max_disp2 = s.max_disp2.max(dx * dx + dy * dy + dz * dz);
+            }
+        } else {
+            s.max_disp2 = f64::INFINITY;
+        }
+        s
+    }
+}
+
 /// Plain configuration of a DEM world.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DemConfig {
@@ -230,6 +338,7 @@ impl World {
             self.nl.rebuild(
                 &mut self.particles,
                 &mut self.wall_hist,
+                &self.walls,
                 &self.config.domain,
             )?;
             self.needs_rebuild = false;
@@ -260,14 +369,11 @@ impl World {
                     &self.config.domain,
                     dt,
                     if kick {
-                        Some(FusedKick {
-                            h: 0.5 * dt,
-                            g,
-                            ke: &mut self.ke_buf,
-                        })
+                        Some(FusedKick { h: 0.5 * dt, g })
                     } else {
                         None
                     },
+                    &mut self.ke_buf,
                 )
             }};
         }
@@ -302,39 +408,29 @@ impl World {
             f_ext,
             ..
         } = &mut self.particles;
-        pos.par_iter_mut()
-            .zip(vel.par_iter_mut())
-            .zip(omega.par_iter_mut())
+        let (mass, inv_inertia, force, torque, f_ext) =
+            (&*mass, &*inv_inertia, &*force, &*torque, &*f_ext);
+        const CHUNK: usize = 2048;
+        pos.par_chunks_mut(CHUNK)
+            .zip(vel.par_chunks_mut(CHUNK))
+            .zip(omega.par_chunks_mut(CHUNK))
             .enumerate()
-            .with_min_len(1024)
-            .map(|(i, ((x, v), w))| {
-                half_kick(
-                    mass[i],
-                    inv_inertia[i],
-                    force[i],
-                    f_ext[i],
-                    torque[i],
-                    g,
-                    h,
-                    v,
-                    w,
-                );
-                let mut s = KickSummary::default();
-                for c in 0..3 {
-                    x[c] += dt * v[c];
-                }
-                x[1] = dom.wrap_y(x[1]);
-                if have_ref {
-                    let r = ref_pos[i];
-                    let dx = x[0] - r[0];
-                    let dy = dom.min_image_y(x[1] - r[1]);
-                    let dz = x[2] - r[2];
-                    s.max_disp2 = dx * dx + dy * dy + dz * dz;
-                } else {
-                    s.max_disp2 = f64::INFINITY;
-                }
-                s.outside = !dom.contains(*x);
-                s
+            .map(|(c, ((xc, vc), wc))| {
+                let b = c * CHUNK;
+                let e = b + xc.len();
+                let r = if have_ref { &ref_pos[b..e] } else { &[][..] };
+                let k = KickParams { dt, h, g, dom };
+                k.kick_drift_chunk(
+                    xc,
+                    vc,
+                    wc,
+                    &mass[b..e],
+                    &inv_inertia[b..e],
+                    &force[b..e],
+                    &torque[b..e],
+                    &f_ext[b..e],
+                    r,
+                )
             })
             .reduce(KickSummary::default, KickSummary::merge)
     }

@@ -1,29 +1,32 @@
-//! Linked cells with a Verlet skin, periodic in y. The list is a half list (each pair once,
-//! oriented so that the particle with the smaller id comes first) plus, per particle, the
-//! indices of its pairs sorted by partner id. Forces are computed per pair in parallel and then
-//! gathered per particle in that fixed order, so the result does not depend on the thread count,
-//! on the list's build time or on the particles' array order (DESIGN §3, HELPER rules).
+//! Linked cells with a Verlet skin, periodic in y. The list is a half list: each pair once,
+//! owned by the particle with the smaller id (its "a" side), stored contiguously per owner and
+//! sorted by partner id; and, per particle, the indices of the pairs in which it is the "b"
+//! side, sorted by owner id. The force kernel sums a particle's "a" contacts in partner-id
+//! order, its "b" contacts in owner-id order, and adds the two partial sums: an order fixed by
+//! ids alone, so the result does not depend on the thread count, on the list's build time or
+//! on the particles' array order (DESIGN §3, HELPER rules).
 //!
-//! At each rebuild the particles are permuted into cell order for memory locality; ids stay.
+//! At each rebuild the particles are permuted into cell order (x-major, the roofs are long in
+//! x) for memory locality; ids stay. The rebuild also marks, per particle, the walls it can
+//! reach before the next rebuild, so the kernel tests only those.
 //! Tangential history is carried across rebuilds by (id_lo, id_hi) lookup.
 //! Cost per rebuild: O(N + cells of the particles' bounding box) for a compact bed; for particles
 //! spread thin (more than 8 cells per particle) sorted cell keys, O(N log N), O(N) memory.
 
 use rayon::prelude::*;
 
-use super::contact::ContactOutput;
 use super::particles::{Particles, PermuteScratch};
 use super::vec3::V3;
-use super::walls::Domain;
+use super::walls::{Domain, Wall};
 
 /// Raw pointer that may be shared across rayon tasks writing disjoint ranges.
 #[derive(Clone, Copy)]
-struct SyncPtr<T>(*mut T);
+pub(crate) struct SyncPtr<T>(pub(crate) *mut T);
 unsafe impl<T> Send for SyncPtr<T> {}
 unsafe impl<T> Sync for SyncPtr<T> {}
 impl<T> SyncPtr<T> {
     #[inline(always)]
-    fn get(self) -> *mut T {
+    pub(crate) fn get(self) -> *mut T {
         self.0
     }
 }
@@ -91,12 +94,16 @@ pub struct NeighbourList {
     pub hist: Vec<V3>,
     /// In contact at the last force evaluation.
     pub touching: Vec<bool>,
-    /// Per-pair force/torques from the last evaluation.
-    pub out: Vec<ContactOutput>,
-    /// CSR: entries of particle i are `csr[csr_start[i]..csr_start[i+1]]`, each `2*pair + side`
-    /// (side 0: i is a, 1: i is b), sorted by partner id.
-    pub csr_start: Vec<u32>,
-    pub csr: Vec<u32>,
+    /// Per pair, the force and torque on b from the last evaluation (valid where `touching`).
+    pub reaction: Vec<Reaction>,
+    /// Pairs owned by particle i (i is a): `own_start[i]..own_start[i+1]`, sorted by partner id.
+    pub own_start: Vec<u32>,
+    /// Pairs in which particle i is b: `b_pairs[b_start[i]..b_start[i+1]]`, sorted by owner id.
+    pub b_start: Vec<u32>,
+    pub b_pairs: Vec<u32>,
+    /// Per particle, bit q set: wall q may be touched before the next rebuild (walls beyond
+    /// 64 are always tested).
+    pub wall_reach: Vec<u64>,
     /// Positions at the last rebuild.
     pub ref_pos: Vec<V3>,
     /// Number of rebuilds so far (diagnostic).
@@ -107,7 +114,6 @@ pub struct NeighbourList {
     sorted_key: Vec<u64>,
     perm: Vec<u32>,
     counts: Vec<u32>,
-    pair_start: Vec<u32>,
     /// (id_a, id_b, history) of touching pairs, sorted, for carrying history over a rebuild.
     carry: Vec<(u64, u64, V3)>,
     /// `carry` was filled by an import and must be used as is at the next rebuild.
@@ -115,6 +121,13 @@ pub struct NeighbourList {
     scratch: PermuteScratch,
     scratch_wh: Vec<V3>,
     scratch_wt: Vec<bool>,
+}
+
+/// Force and torque on the pair's b side [N, N m].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reaction {
+    pub force: V3,
+    pub torque: V3,
 }
 
 /// Grid geometry of one rebuild.
@@ -139,7 +152,7 @@ impl CellGrid {
     }
     #[inline(always)]
     fn index(&self, ix: usize, iy: usize, iz: usize) -> usize {
-        (iz * self.nx + ix) * self.ny + iy
+        (ix * self.nz + iz) * self.ny + iy
     }
 }
 
@@ -174,7 +187,7 @@ impl NeighbourList {
         self.pair_b.clear();
         self.hist.clear();
         self.touching.clear();
-        self.out.clear();
+        self.reaction.clear();
     }
 
     /// Key the histories of touching pairs by particle id (before array indices change, e.g. by
@@ -198,7 +211,7 @@ impl NeighbourList {
         self.pair_b.clear();
         self.hist.clear();
         self.touching.clear();
-        self.out.clear();
+        self.reaction.clear();
     }
 
     /// Largest squared displacement since the last rebuild (y by minimum image).
@@ -218,12 +231,14 @@ impl NeighbourList {
             .reduce(|| 0.0, f64::max)
     }
 
-    /// Rebuild: permute particles (and wall history) into cell order, build the half list and
-    /// the per-particle CSR, and carry tangential history over by id pair.
+    /// Rebuild: permute particles (and wall history) into cell order, build the half list
+    /// (owner ranges sorted by partner id), the b-side index (sorted by owner id) and the wall
+    /// reach masks, and carry tangential history over by id pair.
     pub fn rebuild(
         &mut self,
         parts: &mut Particles,
-        walls: &mut WallHistory,
+        wh: &mut WallHistory,
+        walls: &[Wall],
         domain: &Domain,
     ) -> Result<(), String> {
         let n = parts.len();
@@ -236,10 +251,13 @@ impl NeighbourList {
             self.pair_b.clear();
             self.hist.clear();
             self.touching.clear();
-            self.out.clear();
-            self.csr_start.clear();
-            self.csr_start.push(0);
-            self.csr.clear();
+            self.reaction.clear();
+            self.own_start.clear();
+            self.own_start.push(0);
+            self.b_start.clear();
+            self.b_start.push(0);
+            self.b_pairs.clear();
+            self.wall_reach.clear();
             self.ref_pos.clear();
             return Ok(());
         }
@@ -324,7 +342,7 @@ impl NeighbourList {
         self.sorted_key
             .extend(self.perm.iter().map(|&i| self.cell_key[i as usize]));
         parts.permute(&self.perm, &mut self.scratch);
-        walls.permute(&self.perm, &mut self.scratch_wh, &mut self.scratch_wt);
+        wh.permute(&self.perm, &mut self.scratch_wh, &mut self.scratch_wt);
 
         // 4. Count the pairs each particle owns (it has the smaller id), in parallel.
         let skin = self.skin_m;
@@ -358,8 +376,8 @@ impl NeighbourList {
             };
             let id_i = ids[i];
             let ri = rad[i];
-            for kz in iz.saturating_sub(1)..(iz + 2).min(nz) {
-                for kx in ix.saturating_sub(1)..(ix + 2).min(nx) {
+            for kx in ix.saturating_sub(1)..(ix + 2).min(nx) {
+                for kz in iz.saturating_sub(1)..(iz + 2).min(nz) {
                     for &ky in &ys[..nys] {
                         let (cs0, cs1) = range(grid.index(kx, ky, kz));
                         for j in cs0..cs1 {
@@ -390,12 +408,12 @@ impl NeighbourList {
                 visit(i, &mut |_| k += 1);
                 *c = k;
             });
-        self.pair_start.clear();
-        self.pair_start.push(0);
+        self.own_start.clear();
+        self.own_start.push(0);
         let mut acc: u64 = 0;
         for &c in &self.counts {
             acc += c as u64;
-            self.pair_start.push(acc as u32);
+            self.own_start.push(acc as u32);
         }
         if acc > (u32::MAX / 2) as u64 {
             return Err(format!(
@@ -410,9 +428,10 @@ impl NeighbourList {
         {
             let pa = SyncPtr(self.pair_a.as_mut_ptr());
             let pb = SyncPtr(self.pair_b.as_mut_ptr());
-            let starts = &self.pair_start;
+            let starts = &self.own_start;
             (0..n).into_par_iter().with_min_len(256).for_each(|i| {
-                let mut k = starts[i] as usize;
+                let (s, e) = (starts[i] as usize, starts[i + 1] as usize);
+                let mut k = s;
                 visit(i, &mut |j| {
                     // SAFETY: particle i writes only its own range starts[i]..starts[i+1] of
                     // the pair arrays, which were sized to the total count; ranges are disjoint.
@@ -422,6 +441,9 @@ impl NeighbourList {
                     }
                     k += 1;
                 });
+                // SAFETY: the same disjoint range, now complete.
+                let own = unsafe { std::slice::from_raw_parts_mut(pb.get().add(s), e - s) };
+                own.sort_unstable_by_key(|&j| ids[j as usize]);
             });
         }
 
@@ -430,8 +452,8 @@ impl NeighbourList {
         self.hist.resize(np, [0.0; 3]);
         self.touching.clear();
         self.touching.resize(np, false);
-        self.out.clear();
-        self.out.resize(np, ContactOutput::default());
+        self.reaction.clear();
+        self.reaction.resize(np, Reaction::default());
         if !self.carry.is_empty() {
             let carry = &self.carry;
             let pa = &self.pair_a;
@@ -450,44 +472,57 @@ impl NeighbourList {
                 });
         }
 
-        // 6. CSR per particle, sorted by partner id.
-        self.csr_start.clear();
-        self.csr_start.resize(n + 1, 0);
-        for k in 0..np {
-            self.csr_start[self.pair_a[k] as usize + 1] += 1;
-            self.csr_start[self.pair_b[k] as usize + 1] += 1;
+        // 6. The b side per particle, sorted by owner id.
+        self.b_start.clear();
+        self.b_start.resize(n + 1, 0);
+        for &b in &self.pair_b {
+            self.b_start[b as usize + 1] += 1;
         }
         for i in 0..n {
-            self.csr_start[i + 1] += self.csr_start[i];
+            self.b_start[i + 1] += self.b_start[i];
         }
-        self.csr.clear();
-        self.csr.resize(2 * np, 0);
+        self.b_pairs.clear();
+        self.b_pairs.resize(np, 0);
         self.counts.clear();
-        self.counts.extend_from_slice(&self.csr_start[..n]);
-        for k in 0..np {
-            let a = self.pair_a[k] as usize;
-            let b = self.pair_b[k] as usize;
-            self.csr[self.counts[a] as usize] = 2 * k as u32;
-            self.counts[a] += 1;
-            self.csr[self.counts[b] as usize] = 2 * k as u32 + 1;
+        self.counts.extend_from_slice(&self.b_start[..n]);
+        for (k, &b) in self.pair_b.iter().enumerate() {
+            let b = b as usize;
+            self.b_pairs[self.counts[b] as usize] = k as u32;
             self.counts[b] += 1;
         }
         {
-            let csr = SyncPtr(self.csr.as_mut_ptr());
-            let starts = &self.csr_start;
+            let bp = SyncPtr(self.b_pairs.as_mut_ptr());
+            let starts = &self.b_start;
             let pa = &self.pair_a;
-            let pb = &self.pair_b;
             (0..n).into_par_iter().with_min_len(256).for_each(|i| {
                 let (s, e) = (starts[i] as usize, starts[i + 1] as usize);
-                // SAFETY: each particle sorts only its own disjoint CSR range.
-                let slice = unsafe { std::slice::from_raw_parts_mut(csr.get().add(s), e - s) };
-                slice.sort_unstable_by_key(|&en| {
-                    let k = (en >> 1) as usize;
-                    let other = if en & 1 == 0 { pb[k] } else { pa[k] };
-                    ids[other as usize]
-                });
+                // SAFETY: each particle sorts only its own disjoint range.
+                let slice = unsafe { std::slice::from_raw_parts_mut(bp.get().add(s), e - s) };
+                slice.sort_unstable_by_key(|&k| ids[pa[k as usize] as usize]);
             });
         }
+
+        // 7. Walls within reach until the next rebuild: a particle moves at most skin/2 before
+        // it, so a full skin of margin is safe; a wall touched now is always kept.
+        let nw = wh.n_walls;
+        self.wall_reach.clear();
+        self.wall_reach.resize(n, 0);
+        self.wall_reach
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, m)| {
+                let mut bits = 0u64;
+                for (q, wall) in walls.iter().enumerate() {
+                    if q >= 64 {
+                        break;
+                    }
+                    if wall.may_touch(pos[i], rad[i] + skin) || wh.touching[i * nw + q] {
+                        bits |= 1 << q;
+                    }
+                }
+                *m = bits;
+            });
 
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(&parts.pos);

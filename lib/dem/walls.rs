@@ -22,6 +22,18 @@ pub struct Wall {
 }
 
 impl Wall {
+    /// Whether a sphere centre `p` lies within `reach` [m] of the wall (a superset test, used
+    /// at neighbour rebuilds to skip walls a particle cannot touch before the next one).
+    #[inline]
+    pub fn may_touch(&self, p: V3, reach: f64) -> bool {
+        match self.shape {
+            WallShape::PlaneZ { z_m } => p[2] - z_m < reach,
+            WallShape::BoxXZ { x0, x1, z0, z1 } => {
+                !(p[0] < x0 - reach || p[0] > x1 + reach || p[2] < z0 - reach || p[2] > z1 + reach)
+            }
+        }
+    }
+
     /// Contact of a sphere (centre `p`, radius `r`) with this wall: (unit normal from the wall to
     /// the particle, overlap) if the overlap is positive.
     #[inline(always)]

@@ -151,6 +151,22 @@ fn write_state(
     Ok(w.commit()?)
 }
 
+/// Remove grains that have fallen off the lower roof: centre more than a mean diameter below its
+/// top, from where no grain comes back. They would be removed at the end anyway
+/// ([`remove_off_roof`]), and while they fall 0.3-10 m and come to rest on the ground their
+/// kinetic energy dominates the mean, so the criterion would wait for them long after the bed
+/// itself is at rest. Called at the check steps (absolute step numbers), so a resumed run removes
+/// the same grains at the same steps. Returns how many.
+fn drop_fallen(world: &mut World, ls: &LoadedScene) -> u64 {
+    let below = ls.scene.geometry.lower_roof_height_m - ls.scene.particles.diameter_mean_m;
+    let keep: Vec<bool> = world.particles.pos.iter().map(|p| p[2] >= below).collect();
+    let n = keep.iter().filter(|k| !**k).count() as u64;
+    if n > 0 {
+        world.remove_where_not(&keep);
+    }
+    n
+}
+
 /// Remove particles that fell off the lower roof while settling (they would lie on the ground);
 /// returns how many.
 fn remove_off_roof(world: &mut World, ls: &LoadedScene) -> u64 {
@@ -238,6 +254,7 @@ pub fn run(
                 ))
             })?;
         }
+        drop_fallen(&mut world, ls);
         let (kt, kr) = kinetic_energy(&world.particles);
         let ke = (kt + kr) / world.particles.len().max(1) as f64;
         let peak = world.last_step().overlap_peak;
@@ -285,11 +302,11 @@ pub fn run(
         }
     }
     bar.finish();
-    let removed_off_roof = if converged {
-        remove_off_roof(&mut world, ls)
-    } else {
-        0
-    };
+    if converged {
+        remove_off_roof(&mut world, ls);
+    }
+    // All grains lost so far: fallen off during the run (also before a resume) and at the end.
+    let removed_off_roof = (spec.n_particles - world.particles.len()) as u64;
     // Contacts (coordination) and forces of the bed as written, for diagnostics and the next stage.
     world.prepare().map_err(StageError::numerical)?;
     let out = write_state(

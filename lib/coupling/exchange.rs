@@ -238,6 +238,39 @@ impl MomentumExchange {
     }
 }
 
+impl MomentumExchange {
+    /// The face sources per unit volume, as an air solver that takes `e - beta u` [N/m^3] on
+    /// every interior face wants them: `u_explicit`, `u_beta` on x-faces (`i + (nx+1)*k`),
+    /// `w_explicit`, `w_beta` on z-faces (`i + nx*k`). Boundary faces are left as they are (the
+    /// exchange gives them nothing).
+    pub fn per_unit_volume(
+        &self,
+        grid: &Grid,
+        u_explicit: &mut [f64],
+        u_beta: &mut [f64],
+        w_explicit: &mut [f64],
+        w_beta: &mut [f64],
+    ) {
+        let (nx, nz) = (grid.nx(), grid.nz());
+        for k in 0..nz {
+            for i in 1..nx {
+                let f = i + (nx + 1) * k;
+                let v = face_volume_u(grid, i, k);
+                u_explicit[f] = self.su_explicit[f] / v;
+                u_beta[f] = self.su_coef[f] / v;
+            }
+        }
+        for k in 1..nz {
+            for i in 0..nx {
+                let f = i + nx * k;
+                let v = face_volume_w(grid, i, k);
+                w_explicit[f] = self.sw_explicit[f] / v;
+                w_beta[f] = self.sw_coef[f] / v;
+            }
+        }
+    }
+}
+
 /// Time average of the face sources over the DEM sub-steps of one CFD step (sub-cycling, DESIGN
 /// §3: one CFD step per n DEM steps). The air is frozen during the sub-steps, so the average of
 /// S_e - B u is the average of the drag reactions: the momentum the particles took over the CFD

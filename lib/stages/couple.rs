@@ -570,27 +570,14 @@ impl CoupledRun {
 
     /// The air's momentum source per unit volume from the exchange's face forces.
     fn fill_sources(&mut self) {
-        use crate::coupling::exchange::{face_volume_u, face_volume_w};
-        let g = &self.grid;
-        let (nx, nz) = (g.nx(), g.nz());
-        let ex = &self.coupler.exchange;
         let src = &mut self.flow.source;
-        for k in 0..nz {
-            for i in 1..nx {
-                let f = i + (nx + 1) * k;
-                let v = face_volume_u(g, i, k);
-                src.u_explicit[f] = ex.su_explicit[f] / v;
-                src.u_beta[f] = ex.su_coef[f] / v;
-            }
-        }
-        for k in 1..nz {
-            for i in 0..nx {
-                let f = i + nx * k;
-                let v = face_volume_w(g, i, k);
-                src.w_explicit[f] = ex.sw_explicit[f] / v;
-                src.w_beta[f] = ex.sw_coef[f] / v;
-            }
-        }
+        self.coupler.exchange.per_unit_volume(
+            &self.grid,
+            &mut src.u_explicit,
+            &mut src.u_beta,
+            &mut src.w_explicit,
+            &mut src.w_beta,
+        );
     }
 
     /// Counts of the particle balance: (on roof, airborne, removed, inserted).

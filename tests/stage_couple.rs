@@ -2,7 +2,7 @@
 //! 1 and 2 threads, the particle balance is exact with inflow, momentum balances to round-off,
 //! SIGTERM leaves a loadable checkpoint and exit 75, another scene's checkpoint is refused.
 
-use snowdrift::checkpoint::{latest_in, restore_dem, CheckpointReader, Stage};
+use snowdrift::checkpoint::{latest_in, restore_dem, restore_dispersion, CheckpointReader, Stage};
 use snowdrift::diagnostics::TimeSeries;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -50,11 +50,11 @@ struct Case {
     bed: String,
 }
 
-fn prepare(tag: &str) -> Case {
+fn prepare(tag: &str, extra_couple: &str) -> Case {
     let dir = std::env::temp_dir().join(format!("snowdrift-couple-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let scene = tiny_scene(&dir, "tiny-couple", "")
+    let scene = tiny_scene(&dir, "tiny-couple", extra_couple)
         .to_str()
         .unwrap()
         .to_string();
@@ -87,12 +87,23 @@ fn state_bits(path: &Path) -> Vec<u64> {
     for f in [&flow.u, &flow.w, &flow.p, &flow.k, &flow.eps, &flow.alpha_f] {
         v.extend(f.iter().map(|x| x.to_bits()));
     }
+    let d = restore_dispersion(&r).unwrap();
+    v.extend(&d.stream);
+    v.extend(
+        d.word_pos
+            .iter()
+            .flat_map(|w| [(w >> 64) as u64, *w as u64]),
+    );
+    for f in d.fluct.iter().chain([&d.time_left]) {
+        v.extend(f.iter().map(|x| x.to_bits()));
+    }
     v
 }
 
 #[test]
 fn restart_is_exact_balances_hold_and_signals_checkpoint() {
-    let c = prepare("main");
+    // turbulent dispersion on: its generator and eddy state must survive the restart too
+    let c = prepare("main", "dispersion = \"drw\"");
     let dir = |n: &str| c.dir.join(n).to_str().unwrap().to_string();
     // flow0 once, shared by the runs (copied so each run directory has its own).
     let (code, o) = run(
@@ -150,6 +161,20 @@ fn restart_is_exact_balances_hold_and_signals_checkpoint() {
         state_bits(&fa) == state_bits(&fb),
         "resumed run differs from the uninterrupted one"
     );
+    // the walk did run: every particle holds an eddy, drawn from its own stream
+    {
+        let r = CheckpointReader::open(&fa, &[Stage::Couple]).unwrap();
+        let d = restore_dispersion(&r).unwrap();
+        let n = d.stream.len();
+        let drawn = d.word_pos.iter().filter(|&&w| w > 0).count();
+        let rms = (d.fluct[0].iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+        println!("dispersion: {drawn} of {n} particles drew eddies, r.m.s. u' {rms:.3} m/s");
+        // the walk follows the particles of the last force evaluation (grains inserted after it
+        // join at the next CFD step)
+        let ids = restore_dem(&r).unwrap().particles.id;
+        assert!(d.stream.iter().all(|s| ids.contains(s)) && n + 100 > ids.len());
+        assert!(drawn > n / 2 && rms > 0.0);
+    }
 
     // Balances over the run: on roof + airborne + removed == initial + inserted, every CFD step;
     // momentum given to the particles is taken from the air to round-off.
@@ -186,6 +211,18 @@ fn restart_is_exact_balances_hold_and_signals_checkpoint() {
     );
     drop(r);
 
+    // every snapshot's XDMF sidecar refers to datasets of the snapshot with the stated shapes
+    let mut snaps = 0;
+    for e in std::fs::read_dir(c.dir.join("a")).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_str().unwrap().to_string();
+        if name.starts_with("snap-") && name.ends_with(".h5") {
+            check_snapshot_xdmf(&p);
+            snaps += 1;
+        }
+    }
+    assert!(snaps >= 1, "no snapshot written");
+
     // SIGTERM mid-run: a checkpoint that loads, and exit 75.
     let mut a = base(&dir("c"));
     a.extend(["--until", "10"].iter().map(|s| s.to_string()));
@@ -202,6 +239,123 @@ fn restart_is_exact_balances_hold_and_signals_checkpoint() {
     let _: snowdrift::cfd::FlowState = r.restore().unwrap();
 }
 
+/// Parse `snap-<n>.xmf` and check it against `snap-<n>.h5`: every HDF DataItem names this file
+/// and a dataset whose shape is the stated Dimensions; the mesh grid has (nz+1, nx+1) nodes; the
+/// particle grid is a Polyvertex with one element per particle and the particles' diameter and
+/// velocity; the viewer-frame positions are (x, z, -y) of /particles/position.
+fn check_snapshot_xdmf(h5: &Path) {
+    let xmf = h5.with_extension("xmf");
+    let text = std::fs::read_to_string(&xmf).unwrap_or_else(|e| panic!("{}: {e}", xmf.display()));
+    // write_xdmf writes the customary `<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>`
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(&text, opts).unwrap();
+    let file = hdf5::File::open(h5).unwrap();
+    let fname = h5.file_name().unwrap().to_str().unwrap();
+    let dims = |n: roxmltree::Node| -> Vec<usize> {
+        n.attribute("Dimensions")
+            .unwrap()
+            .split_whitespace()
+            .map(|d| d.parse().unwrap())
+            .collect()
+    };
+    let mut items = 0;
+    for item in doc.descendants().filter(|n| n.has_tag_name("DataItem")) {
+        assert_eq!(item.attribute("Format"), Some("HDF"));
+        let (f, path) = item.text().unwrap().trim().split_once(':').unwrap();
+        assert_eq!(f, fname, "DataItem names another file");
+        let ds = file
+            .dataset(path)
+            .unwrap_or_else(|e| panic!("{}: {path} is referenced but missing: {e}", xmf.display()));
+        assert_eq!(
+            ds.shape(),
+            dims(item),
+            "{path}: shape differs from the stated Dimensions"
+        );
+        items += 1;
+    }
+    let grids: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Grid"))
+        .collect();
+    let grid_named = |name: &str| {
+        *grids
+            .iter()
+            .find(|g| g.attribute("Name") == Some(name))
+            .unwrap_or_else(|| panic!("no grid {name}"))
+    };
+    let mesh = grid_named("snowdrift");
+    let nx = file.dataset("mesh/xf").unwrap().shape()[0];
+    let nz = file.dataset("mesh/zf").unwrap().shape()[0];
+    let topo = mesh
+        .children()
+        .find(|n| n.has_tag_name("Topology"))
+        .unwrap();
+    assert_eq!(topo.attribute("TopologyType"), Some("2DRectMesh"));
+    assert_eq!(dims(topo), vec![nz, nx]);
+    let attr_names = |g: roxmltree::Node| -> Vec<String> {
+        g.children()
+            .filter(|n| n.has_tag_name("Attribute"))
+            .map(|n| n.attribute("Name").unwrap().to_string())
+            .collect()
+    };
+    let mesh_attrs = attr_names(mesh);
+    for want in ["alpha_f", "p", "k", "air_velocity"] {
+        assert!(mesh_attrs.iter().any(|a| a == want), "mesh lacks {want}");
+    }
+    let parts = grid_named("particles");
+    let n = file.dataset("particles/radius").unwrap().shape()[0];
+    let topo = parts
+        .children()
+        .find(|n| n.has_tag_name("Topology"))
+        .unwrap();
+    assert_eq!(topo.attribute("TopologyType"), Some("Polyvertex"));
+    assert_eq!(
+        topo.attribute("NumberOfElements")
+            .unwrap()
+            .parse::<usize>()
+            .unwrap(),
+        n
+    );
+    let pattrs = attr_names(parts);
+    assert!(pattrs.iter().any(|a| a == "diameter") && pattrs.iter().any(|a| a == "velocity"));
+    let pos = file
+        .dataset("particles/position")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    let view = file
+        .dataset("view/particle_position")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    let rad = file
+        .dataset("particles/radius")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    let dia = file
+        .dataset("view/particle_diameter")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    for i in 0..n {
+        assert_eq!(
+            [view[3 * i], view[3 * i + 1], view[3 * i + 2]],
+            [pos[3 * i], pos[3 * i + 2], -pos[3 * i + 1]]
+        );
+        assert_eq!(dia[i], 2.0 * rad[i]);
+    }
+    println!(
+        "{}: {items} HDF data items checked, {n} particles, {} x {} cells",
+        xmf.file_name().unwrap().to_str().unwrap(),
+        nx - 1,
+        nz - 1
+    );
+}
+
 extern "C" {
     #[link_name = "kill"]
     fn libc_kill(pid: i32, sig: i32) -> i32;
@@ -209,7 +363,7 @@ extern "C" {
 
 #[test]
 fn checkpoint_of_another_scene_is_refused_by_name() {
-    let c = prepare("scene");
+    let c = prepare("scene", "");
     let other = tiny_scene(&c.dir, "other-scene", "alpha_min = 0.25");
     let (code, o) = run(
         COUPLE,

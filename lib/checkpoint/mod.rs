@@ -7,13 +7,16 @@
 
 mod clock;
 mod dem;
+mod dispersion;
 mod error;
 mod fluid;
 mod io;
 mod rotate;
+mod view;
 
 pub use clock::Clock;
 pub use dem::{restore_dem, save_dem};
+pub use dispersion::{restore_dispersion, save_dispersion, DISPERSION_GROUP};
 pub use error::CheckpointError;
 pub use io::{
     read_attr_f64, read_attr_str, read_attr_u64, read_f64, read_i64, read_u16, read_u32, read_u64,
@@ -21,6 +24,7 @@ pub use io::{
     write_u16, write_u32, write_u64, write_u8, write_v3,
 };
 pub use rotate::{latest_in, numbered, numbered_path, prune_old};
+pub use view::{save_view, to_view_frame, write_snapshot_xdmf, ParticleView, VIEW_GROUP};
 
 use hdf5::types::VarLenUnicode;
 use std::path::{Path, PathBuf};

@@ -9,10 +9,12 @@ use super::dem_setup::{self, TimeStep, PARTICLE_MATERIAL};
 use crate::cfd::{atmospheric_solver, AtmosphericInlet, CfdSolver, FlowState, Fluid, Settings};
 use crate::checkpoint::{
     latest_in, numbered_path, prune_old, read_attr_f64, read_attr_u64, read_u8, restore_dem,
-    save_dem, write_attr_f64, write_attr_u64, write_u8, CheckpointReader, CheckpointWriter, Clock,
+    restore_dispersion, save_dem, save_dispersion, save_view, write_attr_f64, write_attr_u64,
+    write_snapshot_xdmf, write_u8, CheckpointReader, CheckpointWriter, Clock, ParticleView,
     Provenance, Stage,
 };
 use crate::cli::StageError;
+use crate::coupling::dispersion::{DispersionModel, RandomWalk};
 use crate::coupling::inflow::{Inflow, InflowParams, InflowState, Inserted};
 use crate::coupling::{Coupler, CouplingConfig, FluidProps, ParticleState};
 use crate::dem::World;
@@ -27,6 +29,10 @@ use std::time::Instant;
 pub const FLOW0: &str = "flow0.h5";
 const CKPT: &str = "ckpt";
 const SNAP: &str = "snap";
+/// XOR-ed into the scene seed for the random walk's ChaCha8 key: the inflow draws from the scene
+/// seed itself with stream 7, and the walk's streams are particle ids, so without it particle 7
+/// would repeat the inflow's numbers.
+const DISPERSION_SEED_SALT: u64 = 0x6472_772d_7365_6564; // "drw-seed"
 
 pub struct CoupleOptions {
     pub output_dir: PathBuf,
@@ -227,6 +233,18 @@ pub struct CoupledRun {
     v: [Vec<f64>; 3],
     /// Grains near the insertion box (reused buffer).
     occupied: Vec<[f64; 4]>,
+    /// Turbulent dispersion (discrete random walk), when the scene asks for it.
+    dispersion: Option<RandomWalk>,
+    turb: TurbulenceAtParticles,
+}
+
+/// k, epsilon, slip speed and relaxation time at each particle, for the random walk (buffers).
+#[derive(Default)]
+struct TurbulenceAtParticles {
+    k: Vec<f64>,
+    eps: Vec<f64>,
+    slip: Vec<f64>,
+    tau_p: Vec<f64>,
 }
 
 impl CoupledRun {
@@ -237,15 +255,6 @@ impl CoupledRun {
     /// Coupling configuration from the scene: its models, air, gravity and alpha_F floor.
     fn coupler(ls: &LoadedScene) -> Result<Coupler, StageError> {
         let c = &ls.scene.couple;
-        if c.dispersion != "none" {
-            // The random walk exists in coupling::dispersion but its per-particle state is not yet
-            // carried through the stage's checkpoints; refuse rather than silently ignore it.
-            return Err(StageError::bad_input(format!(
-                "{}: key `couple.dispersion` = \"{}\" is not available in the coupled stage yet; allowed: \"none\"",
-                ls.path.display(),
-                c.dispersion
-            )));
-        }
         let mut cfg = CouplingConfig::from_names(&c.void_fraction, &c.drag, "secant", c.alpha_min)
             .map_err(|e| StageError::bad_input(format!("{}: [couple]: {e}", ls.path.display())))?;
         cfg.fluid = FluidProps {
@@ -254,6 +263,20 @@ impl CoupledRun {
         };
         cfg.gravity = [0.0, -ls.scene.air.gravity_m_s2];
         Ok(Coupler::new(cfg))
+    }
+
+    /// The scene's dispersion model: None for "none", a fresh walk keyed from the scene seed.
+    fn random_walk(ls: &LoadedScene) -> Result<Option<RandomWalk>, StageError> {
+        let model = DispersionModel::from_name(&ls.scene.couple.dispersion).map_err(|e| {
+            StageError::bad_input(format!("{}: [couple] dispersion: {e}", ls.path.display()))
+        })?;
+        Ok(match model {
+            DispersionModel::None => None,
+            DispersionModel::Drw(p) => Some(RandomWalk::new(
+                p,
+                ls.scene.particles.seed ^ DISPERSION_SEED_SALT,
+            )),
+        })
     }
 
     fn inflow_params(ls: &LoadedScene) -> InflowParams {
@@ -304,6 +327,7 @@ impl CoupledRun {
         };
         let initial = world.particles.len() as u64;
         let removed_before = world.removed;
+        let dispersion = Self::random_walk(ls)?;
         let mut run = CoupledRun {
             clock: Clock {
                 step: 0,
@@ -315,6 +339,7 @@ impl CoupledRun {
             timings: Timings::default(),
             solver: solver(ls, grid)?,
             coupler: Self::coupler(ls)?,
+            dispersion,
             inflow,
             inserted: Inserted::default(),
             grid: grid.clone(),
@@ -330,6 +355,7 @@ impl CoupledRun {
             r: vec![],
             v: [vec![], vec![], vec![]],
             occupied: vec![],
+            turb: Default::default(),
         };
         run.flow.time = 0.0;
         run.flow.steps = 0;
@@ -392,6 +418,10 @@ impl CoupledRun {
                     .map_err(|e| StageError::bad_input(format!("{}: {e}", path.display())))?,
             )
         };
+        let dispersion = match Self::random_walk(ls)? {
+            None => None,
+            Some(fresh) => Some(RandomWalk::restore(fresh.params, restore_dispersion(&r)?)),
+        };
         let initial = read_attr_u64(&g, "initial_particles")
             .map_err(|e| r.missing("/coupling/initial_particles", e))?;
         let removed_before = read_attr_u64(&g, "removed_before")
@@ -402,6 +432,7 @@ impl CoupledRun {
             timings: Timings::default(),
             solver: solver(ls, grid)?,
             coupler: Self::coupler(ls)?,
+            dispersion,
             inflow,
             inserted: Inserted::default(),
             grid: grid.clone(),
@@ -417,6 +448,7 @@ impl CoupledRun {
             r: vec![],
             v: [vec![], vec![], vec![]],
             occupied: vec![],
+            turb: Default::default(),
         })
     }
 
@@ -482,6 +514,47 @@ impl CoupledRun {
         self.coupler
             .particle_forces(&self.grid, &self.flow.u, &self.flow.w, &ps, None)
             .map_err(|e| num("particle forces", &e))?;
+        let dt_cfd = self.dt_cfd();
+        if let (true, Some(drw)) = (move_particles, self.dispersion.as_mut()) {
+            // The walk needs k, epsilon and the eddy crossing time at each particle: slip and
+            // tau_p = m / beta from the mean-flow forces just computed; then the forces again
+            // with the fluctuation held for this CFD step (the DEM sub-steps see it unchanged).
+            let p = &self.world.particles;
+            let n = p.len();
+            let t = &mut self.turb;
+            for b in [&mut t.k, &mut t.eps, &mut t.slip, &mut t.tau_p] {
+                b.resize(n, 0.0);
+            }
+            self.coupler.at_particles(&self.flow.k, 0.0, &mut t.k);
+            self.coupler.at_particles(&self.flow.eps, 0.0, &mut t.eps);
+            let f = &self.coupler.forces;
+            for i in 0..n {
+                let rel = [
+                    f.u_fluid[0][i] - self.v[0][i],
+                    -self.v[1][i],
+                    f.u_fluid[1][i] - self.v[2][i],
+                ];
+                t.slip[i] = (rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2]).sqrt();
+                // no drag (outside the air): no crossing limit
+                t.tau_p[i] = if f.beta[i] > 0.0 {
+                    p.mass[i] / f.beta[i]
+                } else {
+                    0.0
+                };
+            }
+            drw.sync_ids(&p.id);
+            drw.update(dt_cfd, &t.k, &t.eps, Some((&t.slip, &t.tau_p)))
+                .map_err(|e| num("turbulent dispersion", &e))?;
+            self.coupler
+                .particle_forces(
+                    &self.grid,
+                    &self.flow.u,
+                    &self.flow.w,
+                    &ps,
+                    Some(drw.fluct()),
+                )
+                .map_err(|e| num("particle forces", &e))?;
+        }
         let f = &self.coupler.forces;
         for (i, fe) in self.world.particles.f_ext.iter_mut().enumerate() {
             *fe = [
@@ -511,7 +584,6 @@ impl CoupledRun {
         self.timings.coupling_s += t_c.elapsed().as_secs_f64();
 
         let t_a = Instant::now();
-        let dt_cfd = self.dt_cfd();
         let rep = self
             .solver
             .step(&mut self.flow, dt_cfd)
@@ -652,6 +724,9 @@ impl CoupledRun {
         w.save(&self.flow)?;
         w.save(&self.series)?;
         let g = w.group("coupling")?;
+        if let Some(drw) = &self.dispersion {
+            save_dispersion(&w, &drw.export())?;
+        }
         (|| -> hdf5::Result<()> {
             write_attr_u64(&g, "initial_particles", self.initial)?;
             write_attr_u64(&g, "removed_before", self.removed_before)?;
@@ -677,8 +752,30 @@ impl CoupledRun {
             Ok(())
         })()
         .map_err(|e| w.err(e))?;
+        if stage == Stage::Snapshot {
+            let p = &self.world.particles;
+            let view = ParticleView {
+                pos: &p.pos,
+                vel: &p.vel,
+                radius: &p.radius,
+            };
+            save_view(&w, &self.grid, &self.flow, &view)?;
+        }
         let out = w.commit()?;
-        write_field_xdmf(&out, &self.grid)?;
+        if stage == Stage::Snapshot {
+            write_snapshot_xdmf(
+                &out,
+                &self.grid,
+                self.world.particles.len(),
+                self.clock.time_s,
+            )
+            .map_err(|e| StageError {
+                code: 1,
+                message: format!("{}: {e}", out.display()),
+            })?;
+        } else {
+            write_field_xdmf(&out, &self.grid)?;
+        }
         self.timings.io_s += t.elapsed().as_secs_f64();
         Ok(out)
     }

@@ -227,7 +227,15 @@ fn restart_is_exact_balances_hold_and_signals_checkpoint() {
     let mut a = base(&dir("c"));
     a.extend(["--until", "10"].iter().map(|s| s.to_string()));
     let mut child = Command::new(COUPLE).args(&a).spawn().unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(4000));
+    // signal once the run is under way (its first snapshot, after the spin-up, is on disk), not
+    // after a fixed sleep: how far a run gets in a given wall time depends on the machine's load
+    let first = c.dir.join("c").join("snap-0000000000.xmf");
+    let t0 = std::time::Instant::now();
+    while !first.exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(first.exists(), "the run wrote no snapshot within 60 s");
+    std::thread::sleep(std::time::Duration::from_millis(300));
     unsafe {
         libc_kill(child.id() as i32, 15);
     }

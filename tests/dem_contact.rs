@@ -7,9 +7,24 @@ use snowdrift::dem::{
     BlowupLimits, CohesionKind, DemConfig, DemRng, Domain, NormalKind, RollingKind, Wall,
     WallShape, World,
 };
+use snowdrift::validation::ladder::{record, Rung};
 
 const W: f64 = 0.011;
 const R: f64 = 1.5e-3;
+
+/// The verification ladder's record of one figure (listed in the validation report).
+fn ladder(test: &str, quantity: &str, measured: f64, reference: f64, tol: f64, source: &str) {
+    let r = Rung::new(
+        1,
+        &format!("dem_contact::{test}"),
+        quantity,
+        measured,
+        reference,
+        tol,
+        source,
+    );
+    let _ = record(&r);
+}
 
 fn table(e: f64, mu_s: f64, mu_r: f64, k: f64) -> MaterialTable {
     let it = Interaction {
@@ -127,6 +142,15 @@ fn restitution_realised_equals_input_without_clip() {
     for &e in &[0.01, 0.1, 0.5, 0.9] {
         let (er, _) = collide(e, false, 1.0, 200.0);
         println!("restitution: input {e}, realised {er:.5} (no clip)");
+        let tol = if e == 0.01 { 0.001 } else { 0.02 * e };
+        ladder(
+            "restitution_realised_equals_input_without_clip",
+            &format!("restitution for e = {e}, no clip, 200 steps/contact"),
+            er,
+            e,
+            tol,
+            "the input e",
+        );
         if e == 0.01 {
             assert!((er - e).abs() < 0.001, "e = {e}: realised {er}");
         } else {
@@ -156,6 +180,14 @@ fn restitution_with_clip_matches_reference_table() {
     for &(e, reference) in &[(0.01, 0.1729), (0.1, 0.2527), (0.5, 0.5503), (0.9, 0.9020)] {
         let (er, _) = collide(e, true, 1.0, 200.0);
         println!("restitution: input {e}, realised {er:.5} with clip, reference {reference}");
+        ladder(
+            "restitution_with_clip_matches_reference_table",
+            &format!("restitution for e = {e}, attractive end clipped"),
+            er,
+            reference,
+            0.02 * reference,
+            "data/reference/hertz_tsuji_restitution_check.csv",
+        );
         assert!(
             (er - reference).abs() < 0.02 * reference,
             "e = {e}: {er} vs {reference}"
@@ -185,6 +217,14 @@ fn hertz_contact_duration() {
         println!(
             "contact duration at v = {v} m/s: {tc:.5e} s, Hertz {tc_ref:.5e} s, ratio {:.5}; e = {er:.6}",
             tc / tc_ref
+        );
+        ladder(
+            "hertz_contact_duration",
+            &format!("Hertz contact duration / reference at {v} m/s"),
+            tc / tc_ref,
+            1.0,
+            0.02,
+            "2.87 (m*^2/(R* E*^2 v))^(1/5)",
         );
         assert!((tc / tc_ref - 1.0).abs() < 0.02);
         assert!((er - 1.0).abs() < 1e-3);
@@ -239,6 +279,22 @@ fn elastic_bounce_conserves_energy_at_second_order() {
     println!(
         "energy error over 10 contacts: {e1:.3e} (50 steps/contact), {e2:.3e} (100), {e4:.3e} (200); observed order {p1:.2}, {p2:.2}"
     );
+    ladder(
+        "elastic_bounce_conserves_energy_at_second_order",
+        "energy error over 10 elastic contacts, 50 steps/contact",
+        e1,
+        0.0,
+        1e-4,
+        "exact conservation (e = 1, no friction)",
+    );
+    let _ = record(&Rung::at_least(
+        1,
+        "dem_contact::elastic_bounce_conserves_energy_at_second_order",
+        "observed order of the energy error (200 vs 100 steps/contact)",
+        p1.min(p2),
+        1.8,
+        "velocity Verlet: second order",
+    ));
     assert!(e1 < 1e-4);
     assert!(p1 > 1.8 && p2 > 1.8, "order {p1}, {p2}");
 }
@@ -281,6 +337,14 @@ fn coulomb_sliding_then_rolling() {
         "sliding deceleration {decel:.5} m/s^2 vs mu g = {:.5}; final speed {v_final:.5} vs 5/7 v0 = {:.5}; residual slip {slip:.2e} m/s",
         mu * g,
         5.0 / 7.0 * v0
+    );
+    ladder(
+        "coulomb_sliding_then_rolling",
+        "sliding deceleration [m/s^2]",
+        decel,
+        mu * g,
+        0.02 * mu * g,
+        "mu g",
     );
     assert!((decel / (mu * g) - 1.0).abs() < 0.02);
     assert!((v_final / (5.0 / 7.0 * v0) - 1.0).abs() < 0.01);
@@ -326,6 +390,14 @@ fn rolling_friction_stopping_time() {
         "rolling-friction stop time {t_stop:.5} s vs 7 v0/(5 mu_r g) = {t_ref:.5} s; after the stop |v| = {:.2e} m/s, w = {:.2e} rad/s, largest backward speed {max_back:.2e} m/s",
         w.particles.vel[i][0].abs(),
         w.particles.omega[i][1]
+    );
+    ladder(
+        "rolling_friction_stopping_time",
+        "rolling-friction stopping time [s]",
+        t_stop,
+        t_ref,
+        0.02 * t_ref,
+        "7 v0 / (5 mu_r g)",
     );
     assert!((t_stop / t_ref - 1.0).abs() < 0.02);
     // The chatter guard: at rest the sphere stays at rest.
@@ -385,6 +457,14 @@ fn cohesive_pull_off_force() {
     println!(
         "cohesive rest overlap {delta_rest:.5e} m vs analytical {delta_eq:.5e} m; pull-off force {f_sep:.5e} N vs analytical {f_po:.5e} N (ratio {:.5})",
         f_sep / f_po
+    );
+    ladder(
+        "cohesive_pull_off_force",
+        "cohesive pull-off force [N]",
+        f_sep,
+        f_po,
+        0.005 * f_po,
+        "analytical (Hertz + F = K A, Eq. 23)",
     );
     assert!((delta_rest / delta_eq - 1.0).abs() < 0.01);
     assert!((f_sep / f_po - 1.0).abs() < 0.005);

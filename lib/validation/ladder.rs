@@ -18,8 +18,11 @@ pub struct Rung {
     pub reference: f64,
     /// Where the reference comes from.
     pub source: String,
-    /// Allowed |measured - reference|, in the quantity's unit.
+    /// Allowed |measured - reference|, in the quantity's unit (0 for a one-sided bound).
     pub tolerance: f64,
+    /// "within" (|measured - reference| <= tolerance) or "at_least" (measured >= reference).
+    #[serde(default = "within")]
+    pub comparison: String,
     pub pass: bool,
     /// Version of the code (crate version + git hash) that measured it.
     pub producer: String,
@@ -43,10 +46,32 @@ impl Rung {
             reference,
             source: source.into(),
             tolerance,
+            comparison: within(),
             pass: (measured - reference).abs() <= tolerance,
             producer: crate::checkpoint::producer(),
         }
     }
+
+    /// A one-sided requirement: measured >= minimum (e.g. an observed order of accuracy).
+    pub fn at_least(
+        rung: u8,
+        test: &str,
+        quantity: &str,
+        measured: f64,
+        minimum: f64,
+        source: &str,
+    ) -> Rung {
+        Rung {
+            comparison: "at_least".into(),
+            tolerance: 0.0,
+            pass: measured >= minimum,
+            ..Rung::new(rung, test, quantity, measured, minimum, 0.0, source)
+        }
+    }
+}
+
+fn within() -> String {
+    "within".into()
 }
 
 /// Where the tests leave their records: `out/ladder/` in the crate root.

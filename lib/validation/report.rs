@@ -162,12 +162,20 @@ pub fn render(
         for r in ladder {
             let _ = writeln!(
                 s,
-                "| {} | {} | {:.6} | {:.6} | {:.2e} | {} | {} | `{}` |",
+                "| {} | {} | {:.6} | {} | {} | {} | {} | `{}` |",
                 names.get(r.rung as usize).copied().unwrap_or("?"),
                 escape(&r.quantity),
                 r.measured,
-                r.reference,
-                r.tolerance,
+                if r.comparison == "at_least" {
+                    format!(">= {:.6}", r.reference)
+                } else {
+                    format!("{:.6}", r.reference)
+                },
+                if r.comparison == "at_least" {
+                    "-".to_string()
+                } else {
+                    format!("{:.2e}", r.tolerance)
+                },
                 if r.pass { "pass" } else { "**FAIL**" },
                 escape(&r.source),
                 r.test

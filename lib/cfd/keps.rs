@@ -1,4 +1,5 @@
-//! k-epsilon transport (cell-centred, first-order upwind convection, implicit sink terms)
+//! k-epsilon transport (cell-centred; implicit upwind convection with a deferred correction to
+//! `Settings::turbulence_convection`, van Leer TVD by default; implicit sink terms)
 //! with log-law wall functions in the wall-adjacent cells:
 //! d(aF k)/dt + div(aF u k) = div((nu + nu_t/sigma_k) grad k) + P_k - eps,
 //! d(aF eps)/dt + div(aF u eps) = div((nu + nu_t/sigma_eps) grad eps) + S_eps (closure).
@@ -185,6 +186,43 @@ impl CfdSolver {
         let nu = self.fluid.nu;
         let (fu, fw) = (&self.w.fu, &self.w.fw);
         let old = if is_k { &self.w.k_old } else { &self.w.eps_old };
+        let phi = if is_k { &s.k } else { &s.eps };
+        let conv = self.settings.turbulence_convection;
+        let fl = |i: usize, k: usize| !g.solid[i + nx * k];
+        // Deferred correction phi_f(TVD) - phi_upwind on the x-face at xf[i] (between cells i-1
+        // and i, both fluid) for a flux of sign `pos` (+x), and likewise on the z-face at zf[k].
+        let corr_x = |i: usize, k: usize, pos: bool| -> f64 {
+            let (c, d, u) = if pos {
+                (i - 1, i, i.checked_sub(2))
+            } else {
+                (i, i - 1, (i + 1 < nx).then_some(i + 1))
+            };
+            let up = u.filter(|&u| fl(u, k)).map(|u| (phi[u + nx * k], g.xc(u)));
+            conv.correction(
+                up,
+                phi[c + nx * k],
+                g.xc(c),
+                phi[d + nx * k],
+                g.xc(d),
+                g.xf[i],
+            )
+        };
+        let corr_z = |i: usize, k: usize, pos: bool| -> f64 {
+            let (c, d, u) = if pos {
+                (k - 1, k, k.checked_sub(2))
+            } else {
+                (k, k - 1, (k + 1 < nz).then_some(k + 1))
+            };
+            let up = u.filter(|&u| fl(i, u)).map(|u| (phi[i + nx * u], g.zc(u)));
+            conv.correction(
+                up,
+                phi[i + nx * c],
+                g.zc(c),
+                phi[i + nx * d],
+                g.zc(d),
+                g.zf[k],
+            )
+        };
         let gam = |c: usize| nu + s.nu_t[c] / sigma;
         let inlet = match &self.bc.west {
             SideBc::Inlet(p) => Some(if is_k { &p.k } else { &p.eps }),
@@ -209,6 +247,7 @@ impl CfdSolver {
                 if i > 0 && self.fluid(i - 1, k) {
                     let cn = c - 1;
                     aw = 0.5 * (gam(c) + gam(cn)) * dz / (g.xc(i) - g.xc(i - 1)) + f_w.max(0.0);
+                    b += f_w * corr_x(i, k, f_w > 0.0);
                 } else if i == 0 {
                     if let Some(v) = inlet {
                         let a = gam(c) * dz / (0.5 * dx) + f_w.max(0.0);
@@ -219,15 +258,18 @@ impl CfdSolver {
                 if i + 1 < nx && self.fluid(i + 1, k) {
                     let cn = c + 1;
                     ae = 0.5 * (gam(c) + gam(cn)) * dz / (g.xc(i + 1) - g.xc(i)) + (-f_e).max(0.0);
+                    b -= f_e * corr_x(i + 1, k, f_e > 0.0);
                 }
                 // Outlet (zero gradient), walls (wall functions) and symmetry: no flux term.
                 if k > 0 && self.fluid(i, k - 1) {
                     let cn = c - nx;
                     as_ = 0.5 * (gam(c) + gam(cn)) * dx / (g.zc(k) - g.zc(k - 1)) + f_s.max(0.0);
+                    b += f_s * corr_z(i, k, f_s > 0.0);
                 }
                 if k + 1 < nz && self.fluid(i, k + 1) {
                     let cn = c + nx;
                     an = 0.5 * (gam(c) + gam(cn)) * dx / (g.zc(k + 1) - g.zc(k)) + (-f_n).max(0.0);
+                    b -= f_n * corr_z(i, k + 1, f_n > 0.0);
                 }
                 let ap0 = dt.map_or(0.0, |dt| s.alpha_f_old[c] * vol / dt);
                 b += ap0 * dt.map_or(0.0, |_| old[c]);

@@ -39,7 +39,10 @@ pub enum Coupling {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
+    /// Momentum convection.
     pub convection: Convection,
+    /// k and epsilon convection (bounded: van Leer keeps them positive).
+    pub turbulence_convection: Convection,
     pub coupling: Coupling,
     /// Under-relaxation of momentum (steady).
     pub relax_u: f64,
@@ -66,6 +69,7 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             convection: Convection::VanLeer,
+            turbulence_convection: Convection::VanLeer,
             coupling: Coupling::Simplec,
             relax_u: 0.8,
             relax_p: 1.0,
@@ -115,6 +119,8 @@ pub struct SteadyReport {
     pub converged: bool,
     pub history: Vec<Residuals>,
     pub seconds: f64,
+    /// The caller's stop rule ended the solve (`solve_steady_monitored`).
+    pub stopped_by_monitor: bool,
 }
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -388,9 +394,9 @@ impl CfdSolver {
 
     fn nu_t_with<M: super::turbulence::KEpsClosure>(&mut self, s: &mut FlowState, m: M) {
         self.compute_gradients(s);
-        // Cap nu_t at 1e5 nu: guards the first iterations, where k/eps from the initial field can
-        // be far from equilibrium; converged fields are far below it.
-        let cap = 1e5 * self.fluid.nu;
+        // No cap on nu_t: the Table 2 inlet (L up to 100 m) gives nu_t of 10-400 m^2/s in the
+        // approach flow, 1e6-1e7 nu, and a cap there changes the converged solution (an earlier
+        // cap of 1e5 nu bound in half the cells and halved k over the lower roof). OpenFOAM has none.
         for c in 0..s.nu_t.len() {
             if self.grid.solid[c] {
                 s.nu_t[c] = 0.0;
@@ -398,7 +404,7 @@ impl CfdSolver {
             }
             let (k, e) = (s.k[c], s.eps[c]);
             let cmu = m.c_mu(k, e, &self.w.grad[c]);
-            s.nu_t[c] = (cmu * k * k / e.max(1e-30)).min(cap);
+            s.nu_t[c] = cmu * k * k / e.max(1e-30);
         }
     }
 
@@ -438,6 +444,17 @@ impl CfdSolver {
 
     /// Steady solve (SIMPLE or SIMPLEC with under-relaxation) from the state given.
     pub fn solve_steady(&mut self, s: &mut FlowState) -> Result<SteadyReport, CfdError> {
+        self.solve_steady_monitored(s, |_, _| false)
+    }
+
+    /// As `solve_steady`, calling `stop(residuals, state)` after every iteration: the solve ends
+    /// when the residuals are below `Settings::tol` (`converged`), when `stop` returns true
+    /// (`stopped_by_monitor`; e.g. integral quantities steady to a tolerance), or at `max_iter`.
+    pub fn solve_steady_monitored(
+        &mut self,
+        s: &mut FlowState,
+        mut stop: impl FnMut(&Residuals, &FlowState) -> bool,
+    ) -> Result<SteadyReport, CfdError> {
         let t0 = std::time::Instant::now();
         let mut rep = SteadyReport::default();
         self.apply_velocity_bc(s);
@@ -461,6 +478,10 @@ impl CfdSolver {
             let tol = self.settings.tol;
             if it > 5 && r.mass < tol && r.u < tol && r.w < tol && r.k < tol && r.eps < tol {
                 rep.converged = true;
+                break;
+            }
+            if stop(&r, s) {
+                rep.stopped_by_monitor = true;
                 break;
             }
         }

@@ -1,0 +1,778 @@
+//! The no-snow air over the stepped roof (issue 4 validation; paper Sect. 4.7, Fig. 13): the
+//! figures that compare a steady flow with OpenFOAM and the wind tunnel, the steady-state monitor
+//! of the issue (drag on the building and min u/U0 over the lower roof each steady to 0.5 % over
+//! the last 10 % of iterations), the u/U0 contour map, and the per-turbulence-model report
+//! (`snowdrift-air`).
+//!
+//! Sampling is that of `benches/peers/openfoam/run.py`, so both codes are read the same way:
+//! cell-centre velocities, bilinear between fluid cell centres (renormalised over the fluid
+//! corners next to a wall), the line z = 1.05 H over x/H = 0..3 (601 points, x from the lower
+//! roof's windward wall) and profiles from z = H to 3 H (200 points) at x/H = 0.5, 1, ..., 3.
+
+use crate::cfd::turbulence::wall::shear_coefficient;
+use crate::cfd::{atmospheric_solver, CfdSolver, FlowState, Settings, SteadyReport};
+use crate::cli::StageError;
+use crate::mesh::Grid;
+use crate::report::{self, FieldMap, Written};
+use crate::scene::LoadedScene;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// x/H of the profiles (from the windward wall).
+pub const PROFILE_XH: [f64; 6] = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0];
+/// The wind tunnel's minimum u/U0 over x/H = 1-2.5 (Tsuchiya et al. 2002 via Sect. 4.7).
+pub const WIND_TUNNEL_MIN_U: f64 = -0.4;
+/// Agreement with OpenFOAM required by the issue: 10 % (of the reattachment length; of U0 for
+/// the u/U0 profiles).
+pub const AGREEMENT: f64 = 0.10;
+/// The models of the report, in order.
+pub const MODELS: [&str; 3] = ["realizable_ke", "standard_ke", "kato_launder"];
+
+/// The lower roof in the scene's coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoofFrame {
+    /// Windward wall of the lower roof [m].
+    pub x_windward_m: f64,
+    /// Lower roof height H [m].
+    pub h_m: f64,
+    /// Lower roof length [m] (the step wall is at x_windward + this).
+    pub lower_length_m: f64,
+    /// U0 = inlet u at z = H [m/s] (Fig. 13's reference).
+    pub u0_m_s: f64,
+}
+
+impl RoofFrame {
+    pub fn from_scene(ls: &LoadedScene) -> Self {
+        let g = &ls.scene.geometry;
+        let inlet = super::couple::inlet(ls);
+        RoofFrame {
+            x_windward_m: g.lower_roof_x_m,
+            h_m: g.lower_roof_height_m,
+            lower_length_m: g.lower_roof_length_m,
+            u0_m_s: inlet.u(g.lower_roof_height_m),
+        }
+    }
+    /// x/H at the step wall (3 for the paper's roof).
+    pub fn step_xh(&self) -> f64 {
+        self.lower_length_m / self.h_m
+    }
+}
+
+/// Cell-centred x-velocity with bilinear interpolation between fluid cell centres (as run.py).
+pub struct CellSampler<'a> {
+    grid: &'a Grid,
+    xc: Vec<f64>,
+    zc: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl<'a> CellSampler<'a> {
+    /// Cell-centre u [m/s] of `state` (mean of the two x-faces).
+    pub fn u(grid: &'a Grid, state: &FlowState) -> Self {
+        let (nx, nz) = (grid.nx(), grid.nz());
+        let mut values = vec![0.0; nx * nz];
+        for k in 0..nz {
+            for i in 0..nx {
+                values[i + nx * k] = state.cell_velocity(i, k).0;
+            }
+        }
+        Self::new(grid, values)
+    }
+    pub fn new(grid: &'a Grid, values: Vec<f64>) -> Self {
+        CellSampler {
+            xc: (0..grid.nx()).map(|i| grid.xc(i)).collect(),
+            zc: (0..grid.nz()).map(|k| grid.zc(k)).collect(),
+            grid,
+            values,
+        }
+    }
+    /// Value at (x, z) [m]; NaN if all four surrounding centres are solid.
+    pub fn at(&self, x: f64, z: f64) -> f64 {
+        let (nx, nz) = (self.grid.nx(), self.grid.nz());
+        let i =
+            (self.xc.partition_point(|&c| c < x) as isize - 1).clamp(0, nx as isize - 2) as usize;
+        let k =
+            (self.zc.partition_point(|&c| c < z) as isize - 1).clamp(0, nz as isize - 2) as usize;
+        let tx = ((x - self.xc[i]) / (self.xc[i + 1] - self.xc[i])).clamp(0.0, 1.0);
+        let tz = ((z - self.zc[k]) / (self.zc[k + 1] - self.zc[k])).clamp(0.0, 1.0);
+        let corners = [
+            (i, k, (1.0 - tx) * (1.0 - tz)),
+            (i + 1, k, tx * (1.0 - tz)),
+            (i, k + 1, (1.0 - tx) * tz),
+            (i + 1, k + 1, tx * tz),
+        ];
+        let (mut sw, mut sv) = (0.0, 0.0);
+        for (ii, kk, w) in corners {
+            if !self.grid.is_solid(ii, kk) {
+                sw += w;
+                sv += w * self.values[ii + nx * kk];
+            }
+        }
+        if corners
+            .iter()
+            .all(|&(ii, kk, _)| self.grid.is_solid(ii, kk))
+        {
+            return f64::NAN;
+        }
+        // All fluid corners at zero weight (the point sits on a fluid-solid line): their mean.
+        if sw <= 0.0 {
+            let fl: Vec<f64> = corners
+                .iter()
+                .filter(|&&(ii, kk, _)| !self.grid.is_solid(ii, kk))
+                .map(|&(ii, kk, _)| self.values[ii + nx * kk])
+                .collect();
+            return fl.iter().sum::<f64>() / fl.len() as f64;
+        }
+        sv / sw
+    }
+}
+
+/// Figures on the line z = 1.05 H over the lower roof and the profiles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoofFigures {
+    /// x/H of the line samples (0..step, 601 points).
+    pub line_xh: Vec<f64>,
+    pub line_u: Vec<f64>,
+    /// A stretch of u < 0 starting at x/H <= 0.5.
+    pub separated: bool,
+    pub bubble_start_xh: Option<f64>,
+    /// End of that stretch (linear zero crossing); None if separated and not reattached on the
+    /// line, or not separated.
+    pub reattachment_xh: Option<f64>,
+    pub min_u_mid: f64,
+    pub mean_u_mid: f64,
+    /// Step vortex: min u/U0 on the line over the last 0.5 H before the step wall, where, and
+    /// the start of the reversed stretch that ends at the wall (its extent is step - start).
+    pub vortex_min_u: f64,
+    pub vortex_at_xh: f64,
+    pub vortex_start_xh: Option<f64>,
+    /// Min u/U0 over the whole line (the monitored quantity).
+    pub min_u_line: f64,
+    /// (x/H, [(z/H, u/U0)]) at `PROFILE_XH`.
+    pub profiles: Vec<(f64, Vec<(f64, f64)>)>,
+}
+
+impl RoofFigures {
+    pub fn vortex_extent_h(&self, step_xh: f64) -> Option<f64> {
+        self.vortex_start_xh.map(|s| step_xh - s)
+    }
+}
+
+/// u/U0 on the monitored line z = 1.05 H, x/H = 0..step (601 points).
+pub fn line_u(s: &CellSampler, f: &RoofFrame) -> (Vec<f64>, Vec<f64>) {
+    let step = f.step_xh();
+    let xh: Vec<f64> = (0..=600).map(|j| step * j as f64 / 600.0).collect();
+    let z = 1.05 * f.h_m;
+    let u = xh
+        .iter()
+        .map(|&x| s.at(f.x_windward_m + x * f.h_m, z) / f.u0_m_s)
+        .collect();
+    (xh, u)
+}
+
+pub fn roof_figures(grid: &Grid, state: &FlowState, f: &RoofFrame) -> RoofFigures {
+    let s = CellSampler::u(grid, state);
+    let (xh, ur) = line_u(&s, f);
+    let step = f.step_xh();
+    let n = xh.len();
+    let start = (0..n).find(|&j| ur[j] < 0.0 && xh[j] <= 0.5);
+    let mut reattach = None;
+    if let Some(st) = start {
+        if let Some(e) = (st..n).find(|&j| ur[j] >= 0.0) {
+            reattach = Some(xh[e - 1] + (xh[e] - xh[e - 1]) * (-ur[e - 1]) / (ur[e] - ur[e - 1]));
+        }
+    }
+    let mid: Vec<f64> = (0..n)
+        .filter(|&j| xh[j] >= 1.0 && xh[j] <= 2.5)
+        .map(|j| ur[j])
+        .collect();
+    let (mut vmin, mut vat) = (f64::INFINITY, step);
+    for j in 0..n {
+        if xh[j] >= step - 0.5 && ur[j] < vmin {
+            vmin = ur[j];
+            vat = xh[j];
+        }
+    }
+    // The reversed stretch ending at the wall: walk back from the wall while u < 0.
+    let vortex_start = if ur[n - 1] < 0.0 || ur[n - 2] < 0.0 {
+        let last_neg = if ur[n - 1] < 0.0 { n - 1 } else { n - 2 };
+        let mut j = last_neg;
+        while j > 0 && ur[j - 1] < 0.0 {
+            j -= 1;
+        }
+        Some(if j == 0 {
+            0.0
+        } else {
+            xh[j - 1] + (xh[j] - xh[j - 1]) * ur[j - 1] / (ur[j - 1] - ur[j])
+        })
+    } else {
+        None
+    };
+    let profiles = PROFILE_XH
+        .iter()
+        .map(|&px| {
+            let pts = (1..=200)
+                .map(|j| {
+                    let zh = 1.0 + 2.0 * j as f64 / 200.0;
+                    (zh, s.at(f.x_windward_m + px * f.h_m, zh * f.h_m) / f.u0_m_s)
+                })
+                .collect();
+            (px, pts)
+        })
+        .collect();
+    RoofFigures {
+        separated: start.is_some(),
+        bubble_start_xh: start.map(|j| xh[j]),
+        reattachment_xh: reattach,
+        min_u_mid: mid.iter().copied().fold(f64::INFINITY, f64::min),
+        mean_u_mid: mid.iter().sum::<f64>() / mid.len().max(1) as f64,
+        vortex_min_u: vmin,
+        vortex_at_xh: vat,
+        vortex_start_xh: vortex_start,
+        min_u_line: ur.iter().copied().fold(f64::INFINITY, f64::min),
+        line_xh: xh,
+        line_u: ur,
+        profiles,
+    }
+}
+
+/// Streamwise force on the building per metre of span [N/m]: pressure on its vertical faces
+/// plus the wall-function shear on its horizontal faces (the viscous force on the vertical faces
+/// is along z). `rho` [kg/m^3], `nu` [m^2/s]; `turbulent` selects the log-law wall shear.
+pub fn building_drag(grid: &Grid, s: &FlowState, rho: f64, nu: f64, turbulent: bool) -> f64 {
+    let (nx, nz) = (grid.nx(), grid.nz());
+    let mut fx = 0.0;
+    for k in 0..nz {
+        for i in 0..nx {
+            if grid.is_solid(i, k) {
+                continue;
+            }
+            let c = i + nx * k;
+            // Windward faces (building to the east) are pushed +x, leeward faces -x.
+            if i + 1 < nx && grid.is_solid(i + 1, k) {
+                fx += s.p[c] * grid.dz(k);
+            }
+            if i > 0 && grid.is_solid(i - 1, k) {
+                fx -= s.p[c] * grid.dz(k);
+            }
+            let roof_below = k > 0 && grid.is_solid(i, k - 1);
+            let ceiling_above = k + 1 < nz && grid.is_solid(i, k + 1);
+            if roof_below || ceiling_above {
+                let y = 0.5 * grid.dz(k);
+                let coef = shear_coefficient(nu, y, turbulent.then_some(s.k[c]));
+                let uc = s.cell_velocity(i, k).0;
+                let n = roof_below as u8 + ceiling_above as u8;
+                fx += n as f64 * rho * coef * uc * grid.dx(i);
+            }
+        }
+    }
+    fx
+}
+
+/// The issue's steady-state criterion: drag and min u/U0 over the lower roof each within
+/// `tol` (0.5 %) over the last `window` (10 %) of the iterations.
+#[derive(Clone, Debug)]
+pub struct SteadyMonitor {
+    pub tol: f64,
+    pub window: f64,
+    /// No verdict before this many iterations (the window must hold enough of them).
+    pub min_iterations: usize,
+    /// |min u/U0| below this is measured against it (a minimum near zero has no relative scale).
+    pub u_floor: f64,
+    pub drag: Vec<f64>,
+    pub min_u: Vec<f64>,
+    /// Wall time [s] since the start at each iteration.
+    pub elapsed_s: Vec<f64>,
+    pub converged_at: Option<usize>,
+}
+
+impl Default for SteadyMonitor {
+    fn default() -> Self {
+        SteadyMonitor {
+            tol: 0.005,
+            window: 0.10,
+            min_iterations: 100,
+            u_floor: 0.01,
+            drag: Vec::new(),
+            min_u: Vec::new(),
+            elapsed_s: Vec::new(),
+            converged_at: None,
+        }
+    }
+}
+
+/// Spread (max - min) over the last `frac` of `v`, relative to max(|last|, floor).
+pub fn window_spread(v: &[f64], frac: f64, floor: f64) -> f64 {
+    let n = v.len();
+    if n == 0 {
+        return f64::INFINITY;
+    }
+    let w = ((frac * n as f64).ceil() as usize).clamp(1, n);
+    let tail = &v[n - w..];
+    let (lo, hi) = tail
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    (hi - lo) / v[n - 1].abs().max(floor)
+}
+
+impl SteadyMonitor {
+    /// Record one iteration; true when the criterion holds (first time: `converged_at`).
+    pub fn push(&mut self, drag: f64, min_u: f64, elapsed_s: f64) -> bool {
+        self.drag.push(drag);
+        self.min_u.push(min_u);
+        self.elapsed_s.push(elapsed_s);
+        let n = self.drag.len();
+        let ok = n >= self.min_iterations
+            && window_spread(&self.drag, self.window, 1e-30) <= self.tol
+            && window_spread(&self.min_u, self.window, self.u_floor) <= self.tol;
+        if ok && self.converged_at.is_none() {
+            self.converged_at = Some(n);
+        }
+        ok
+    }
+    pub fn seconds_to_converge(&self) -> Option<f64> {
+        self.converged_at.map(|n| self.elapsed_s[n - 1])
+    }
+}
+
+/// A steady solve with the monitor; `stop_when_steady` ends it at the criterion, otherwise it
+/// runs to the residual tolerance (or max_iter; not converging by either is an error).
+pub struct MonitoredSolve {
+    pub state: FlowState,
+    pub report: SteadyReport,
+    pub monitor: SteadyMonitor,
+    pub wall_s: f64,
+}
+
+pub fn solve_monitored(
+    ls: &LoadedScene,
+    grid: &Grid,
+    model: &str,
+    settings: Settings,
+    stop_when_steady: bool,
+) -> Result<MonitoredSolve, StageError> {
+    let frame = RoofFrame::from_scene(ls);
+    let fluid = super::couple::fluid(ls);
+    let mut sv: CfdSolver =
+        atmospheric_solver(grid, &super::couple::inlet(ls), model, fluid, settings)
+            .map_err(|e| StageError::bad_input(format!("{}: [air]: {e}", ls.path.display())))?;
+    let turbulent = !sv.turbulence.is_laminar();
+    let mut state = sv.initial_state();
+    let mut mon = SteadyMonitor::default();
+    let t0 = Instant::now();
+    let report = sv
+        .solve_steady_monitored(&mut state, |_, st| {
+            let s = CellSampler::u(grid, st);
+            let (_, line) = line_u(&s, &frame);
+            let umin = line.iter().copied().fold(f64::INFINITY, f64::min);
+            let drag = building_drag(grid, st, fluid.rho, fluid.nu, turbulent);
+            let steady = mon.push(drag, umin, t0.elapsed().as_secs_f64());
+            stop_when_steady && steady
+        })
+        .map_err(|e| StageError::numerical(format!("steady air ({model}): {e}")))?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    if !report.converged && !report.stopped_by_monitor {
+        let r = report.history.last().copied().unwrap_or_default();
+        return Err(StageError::numerical(format!(
+            "steady air ({model}) did not converge in {} iterations (residuals mass {:.2e}, u {:.2e}, w {:.2e}; tolerance {:.1e}; drag/min-u monitor {})",
+            report.iterations, r.mass, r.u, r.w, sv.settings.tol,
+            mon.converged_at.map_or("not steady".to_string(), |n| format!("steady at {n}"))
+        )));
+    }
+    Ok(MonitoredSolve {
+        state,
+        report,
+        monitor: mon,
+        wall_s,
+    })
+}
+
+/// The u/U0 contour map of Fig. 13 (x/H from the windward wall, z/H) -> `stem.svg`, `stem.png`.
+pub fn write_u_map(
+    grid: &Grid,
+    state: &FlowState,
+    frame: &RoofFrame,
+    title: &str,
+    stem: &Path,
+) -> Result<Written, StageError> {
+    let (nx, nz) = (grid.nx(), grid.nz());
+    let mut vals = vec![0.0; nx * nz];
+    for k in 0..nz {
+        for i in 0..nx {
+            vals[i + nx * k] = state.cell_velocity(i, k).0 / frame.u0_m_s;
+        }
+    }
+    let mut map = FieldMap::from_grid(grid, &vals);
+    map.title = title.to_string();
+    map.x_label = "x/H (from the windward wall)".into();
+    map.y_label = "z/H".into();
+    map.bar_label = "u/U0".into();
+    map.length_scale_m = frame.h_m;
+    map.origin_m = (frame.x_windward_m, 0.0);
+    let x_lo = (-3.0f64).max((grid.xf[0] - frame.x_windward_m) / frame.h_m);
+    let x_hi = 12.0f64.min((grid.xf[nx] - frame.x_windward_m) / frame.h_m);
+    let z_hi = 4.0f64.min(grid.zf[nz] / frame.h_m);
+    map.view = Some(((x_lo, x_hi), (0.0, z_hi)));
+    map.range = Some((-0.6, 1.6));
+    map.levels = 22;
+    report::write_field_map(&map, stem).map_err(|e| StageError {
+        code: 1,
+        message: format!("{}: {e}", stem.display()),
+    })
+}
+
+/// OpenFOAM's figures for one model on the same mesh (`benches/peers/openfoam/results`).
+#[derive(Clone, Debug)]
+pub struct PeerFigures {
+    pub model: String,
+    pub reattachment_xh: Option<f64>,
+    pub separated: bool,
+    pub bubble_start_xh: Option<f64>,
+    pub min_u_mid: f64,
+    pub mean_u_mid: f64,
+    pub vortex_min_u: f64,
+    pub vortex_at_xh: f64,
+    /// (x/H, [(z/H, u/U0)]) from the profiles CSV.
+    pub profiles: Vec<(f64, Vec<(f64, f64)>)>,
+    pub source: PathBuf,
+}
+
+/// OpenFOAM's model name for ours (v1912 has no Kato-Launder variant).
+pub fn openfoam_model(model: &str) -> Option<&'static str> {
+    match model {
+        "realizable_ke" => Some("realizableKE"),
+        "standard_ke" => Some("kEpsilon"),
+        _ => None,
+    }
+}
+
+/// Committed OpenFOAM results for `model` whose mesh matches `grid` (same nx, nz, fluid cells
+/// and windward wall), if any.
+pub fn find_peer(dir: &Path, grid: &Grid, frame: &RoofFrame, model: &str) -> Option<PeerFigures> {
+    let of = openfoam_model(model)?;
+    let path = dir.join(format!("{of}.json"));
+    let text = std::fs::read_to_string(&path).ok()?;
+    let j: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let fluid = grid.solid.iter().filter(|s| !**s).count() as u64;
+    let dims = j["grid"].as_array()?;
+    let same = dims.first()?.as_u64()? == grid.nx() as u64
+        && dims.get(1)?.as_u64()? == grid.nz() as u64
+        && j["cells"].as_u64()? == fluid
+        && (j["x_windward_m"].as_f64()? - frame.x_windward_m).abs() < 1e-9
+        && (j["H_m"].as_f64()? - frame.h_m).abs() < 1e-9;
+    if !same {
+        return None;
+    }
+    let mut profiles: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
+    let csv = dir.join(format!("{of}_profiles.csv"));
+    if let Ok(t) = std::fs::read_to_string(&csv) {
+        for line in t.lines().skip(1) {
+            let v: Vec<f64> = line.split(',').filter_map(|x| x.parse().ok()).collect();
+            if v.len() < 6 {
+                continue;
+            }
+            let (xh, zh, u) = (v[0], v[1], v[5]);
+            match profiles.last_mut() {
+                Some((x, pts)) if (*x - xh).abs() < 1e-9 => pts.push((zh, u)),
+                _ => profiles.push((xh, vec![(zh, u)])),
+            }
+        }
+    }
+    Some(PeerFigures {
+        model: of.to_string(),
+        reattachment_xh: j["reattachment_x_over_H"].as_f64(),
+        separated: j["leading_edge_separation"].as_bool().unwrap_or(false),
+        bubble_start_xh: j["bubble_start_x_over_H"].as_f64(),
+        min_u_mid: j["min_u_over_U0_xH_1_2.5"].as_f64()?,
+        mean_u_mid: j["mean_u_over_U0_xH_1_2.5"].as_f64()?,
+        vortex_min_u: j["step_vortex_min_u_over_U0"].as_f64()?,
+        vortex_at_xh: j["step_vortex_at_x_over_H"].as_f64()?,
+        profiles,
+        source: path,
+    })
+}
+
+/// Largest |u/U0 ours - peer| over one profile, ours interpolated in z/H at the peer's points.
+pub fn profile_difference(ours: &[(f64, f64)], peer: &[(f64, f64)]) -> f64 {
+    let interp = |z: f64| {
+        let j = ours.partition_point(|p| p.0 < z).clamp(1, ours.len() - 1);
+        let (a, b) = (ours[j - 1], ours[j]);
+        let t = ((z - a.0) / (b.0 - a.0)).clamp(0.0, 1.0);
+        a.1 + t * (b.1 - a.1)
+    };
+    peer.iter()
+        .filter(|p| p.1.is_finite())
+        .map(|&(z, u)| (interp(z) - u).abs())
+        .fold(0.0, f64::max)
+}
+
+/// One model's row of the report.
+#[derive(Clone, Debug)]
+pub struct ModelRow {
+    pub model: String,
+    pub figures: RoofFigures,
+    pub iterations: usize,
+    pub steady_at: Option<usize>,
+    pub wall_s: f64,
+    pub drag_n_per_m: f64,
+    pub peer: Option<PeerFigures>,
+}
+
+impl ModelRow {
+    /// (relative reattachment difference, max profile difference per x/H, all within 10 %).
+    pub fn agreement(&self) -> Option<(Option<f64>, Vec<(f64, f64)>, bool)> {
+        let p = self.peer.as_ref()?;
+        let reatt = match (self.figures.reattachment_xh, p.reattachment_xh) {
+            (Some(a), Some(b)) => Some((a - b).abs() / b),
+            _ => None,
+        };
+        let reatt_ok = match (self.figures.reattachment_xh, p.reattachment_xh) {
+            (Some(_), Some(_)) => reatt.is_some_and(|r| r <= AGREEMENT),
+            (None, None) => self.figures.separated == p.separated,
+            _ => false,
+        };
+        let mut profs = Vec::new();
+        for (xh, pts) in &p.profiles {
+            if let Some((_, ours)) = self
+                .figures
+                .profiles
+                .iter()
+                .find(|(x, _)| (x - xh).abs() < 1e-9)
+            {
+                profs.push((*xh, profile_difference(ours, pts)));
+            }
+        }
+        let ok = reatt_ok && !profs.is_empty() && profs.iter().all(|&(_, d)| d <= AGREEMENT);
+        Some((reatt, profs, ok))
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or("-".into(), |x| format!("{x:.3}"))
+}
+
+/// Run each model's steady no-snow flow on `grid`, write `dir/air-models.csv`, `.md` and a u/U0
+/// map per model; compare with the OpenFOAM results in `peers` when they are for this mesh.
+pub fn compare_models(
+    ls: &LoadedScene,
+    grid: &Grid,
+    models: &[String],
+    peers: &Path,
+    dir: &Path,
+    quiet: bool,
+) -> Result<Vec<ModelRow>, StageError> {
+    std::fs::create_dir_all(dir).map_err(|e| StageError {
+        code: 1,
+        message: format!("{}: {e}", dir.display()),
+    })?;
+    let frame = RoofFrame::from_scene(ls);
+    let fluid = super::couple::fluid(ls);
+    let mut rows = Vec::new();
+    for m in models {
+        let r = solve_monitored(ls, grid, m, Settings::default(), true)?;
+        let figures = roof_figures(grid, &r.state, &frame);
+        let turbulent = m != "laminar";
+        let drag = building_drag(grid, &r.state, fluid.rho, fluid.nu, turbulent);
+        write_u_map(
+            grid,
+            &r.state,
+            &frame,
+            &format!("u/U0 without snow, {m}"),
+            &dir.join(format!("u-{m}")),
+        )?;
+        if !quiet {
+            println!(
+                "{m}: {} iterations in {:.1} s (steady by the drag/min-u criterion at {}), min u/U0 over x/H 1-2.5 {:+.3}, reattachment x/H {}",
+                r.report.iterations,
+                r.wall_s,
+                r.monitor.converged_at.map_or("-".into(), |n| n.to_string()),
+                figures.min_u_mid,
+                opt(figures.reattachment_xh)
+            );
+        }
+        rows.push(ModelRow {
+            model: m.clone(),
+            iterations: r.report.iterations,
+            steady_at: r.monitor.converged_at,
+            wall_s: r.wall_s,
+            drag_n_per_m: drag,
+            peer: find_peer(peers, grid, &frame, m),
+            figures,
+        });
+    }
+    write_report(&rows, &frame, grid, dir)?;
+    Ok(rows)
+}
+
+fn write_report(
+    rows: &[ModelRow],
+    frame: &RoofFrame,
+    grid: &Grid,
+    dir: &Path,
+) -> Result<(), StageError> {
+    let step = frame.step_xh();
+    let mut csv = String::from(
+        "model,min_u_over_U0_xH_1_2.5,mean_u_over_U0_xH_1_2.5,wind_tunnel_min_u_over_U0,leading_edge_separation,bubble_start_x_over_H,reattachment_x_over_H,reattaches_on_roof,step_vortex_min_u_over_U0,step_vortex_at_x_over_H,step_vortex_extent_H,drag_N_per_m,iterations,steady_at_iteration,wall_s,openfoam_model,openfoam_reattachment_x_over_H,openfoam_min_u_over_U0_xH_1_2.5,openfoam_step_vortex_min_u_over_U0,reattachment_rel_diff,profile_max_abs_diff,agrees_within_10pct\n",
+    );
+    let closest = rows
+        .iter()
+        .min_by(|a, b| {
+            let da = (a.figures.min_u_mid - WIND_TUNNEL_MIN_U).abs();
+            let db = (b.figures.min_u_mid - WIND_TUNNEL_MIN_U).abs();
+            da.total_cmp(&db)
+        })
+        .map(|r| r.model.clone());
+    for r in rows {
+        let f = &r.figures;
+        let ag = r.agreement();
+        let _ =
+            writeln!(
+            csv,
+            "{},{:.4},{:.4},{},{},{},{},{},{:.4},{:.3},{},{:.1},{},{},{:.1},{},{},{},{},{},{},{}",
+            r.model,
+            f.min_u_mid,
+            f.mean_u_mid,
+            WIND_TUNNEL_MIN_U,
+            f.separated,
+            opt(f.bubble_start_xh),
+            opt(f.reattachment_xh),
+            f.reattachment_xh.is_some(),
+            f.vortex_min_u,
+            f.vortex_at_xh,
+            opt(f.vortex_extent_h(step)),
+            r.drag_n_per_m,
+            r.iterations,
+            r.steady_at.map_or("-".into(), |n| n.to_string()),
+            r.wall_s,
+            r.peer.as_ref().map_or("-".into(), |p| p.model.clone()),
+            opt(r.peer.as_ref().and_then(|p| p.reattachment_xh)),
+            r.peer.as_ref().map_or("-".into(), |p| format!("{:.4}", p.min_u_mid)),
+            r.peer.as_ref().map_or("-".into(), |p| format!("{:.4}", p.vortex_min_u)),
+            ag.as_ref().map_or("-".into(), |a| opt(a.0)),
+            ag.as_ref().map_or("-".into(), |a| {
+                format!("{:.3}", a.1.iter().map(|p| p.1).fold(0.0, f64::max))
+            }),
+            ag.as_ref().map_or("-".into(), |a| a.2.to_string()),
+        );
+    }
+    let mut md = String::new();
+    let fluid = grid.solid.iter().filter(|s| !**s).count();
+    let _ = writeln!(
+        md,
+        "# No-snow air over the stepped roof, per turbulence model\n"
+    );
+    let _ = writeln!(
+        md,
+        "Mesh {} x {} ({} fluid cells). U0 = {:.2} m/s (inlet u at z = H = {} m). Line z = 1.05 H over the lower roof (x/H from its windward wall); each model run until drag and min u/U0 on the line are steady to 0.5 % over the last 10 % of iterations.\n",
+        grid.nx(), grid.nz(), fluid, frame.u0_m_s, frame.h_m
+    );
+    let _ = writeln!(md, "| model | min u/U0, x/H 1-2.5 | mean u/U0, x/H 1-2.5 | wind tunnel | LE separation | bubble x/H | reattaches on roof | step vortex min u/U0 (x/H) | vortex extent [H] | drag [N/m] | iterations |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let f = &r.figures;
+        let _ = writeln!(
+            md,
+            "| {} | {:+.3} | {:+.3} | {:+.1} | {} | {} - {} | {} | {:+.3} ({:.2}) | {} | {:.0} | {} |",
+            r.model,
+            f.min_u_mid,
+            f.mean_u_mid,
+            WIND_TUNNEL_MIN_U,
+            if f.separated { "yes" } else { "no" },
+            opt(f.bubble_start_xh),
+            opt(f.reattachment_xh),
+            if f.reattachment_xh.is_some() { "yes" } else { "no" },
+            f.vortex_min_u,
+            f.vortex_at_xh,
+            opt(f.vortex_extent_h(step)),
+            r.drag_n_per_m,
+            r.iterations
+        );
+    }
+    if let Some(c) = &closest {
+        let _ = writeln!(
+            md,
+            "\nClosest to the wind tunnel's u/U0 of about {WIND_TUNNEL_MIN_U} over x/H = 1-2.5: **{c}** (reported, no model tuned to it).\n"
+        );
+    }
+    let _ = writeln!(md, "## Against OpenFOAM v1912 on the same mesh (pass: reattachment within 10 %, every u/U0 profile within 0.10 U0)\n");
+    let mut any = false;
+    for r in rows {
+        let (Some(p), Some((reatt, profs, ok))) = (&r.peer, r.agreement()) else {
+            let _ = writeln!(
+                md,
+                "- {}: no OpenFOAM result for this mesh{}.",
+                r.model,
+                if openfoam_model(&r.model).is_none() {
+                    " (v1912 has no such model)"
+                } else {
+                    ""
+                }
+            );
+            continue;
+        };
+        any = true;
+        let _ = writeln!(
+            md,
+            "### {} vs OpenFOAM {} ({})\n",
+            r.model,
+            p.model,
+            p.source.display()
+        );
+        let _ = writeln!(md, "| figure | snowdrift | OpenFOAM | difference |");
+        let _ = writeln!(md, "|---|---|---|---|");
+        let _ = writeln!(
+            md,
+            "| LE bubble x/H | {} - {} | {} - {} | reattachment {} |",
+            opt(r.figures.bubble_start_xh),
+            opt(r.figures.reattachment_xh),
+            opt(p.bubble_start_xh),
+            opt(p.reattachment_xh),
+            reatt.map_or("-".into(), |x| format!("{:.1} %", 100.0 * x))
+        );
+        let _ = writeln!(
+            md,
+            "| min u/U0, x/H 1-2.5 | {:+.3} | {:+.3} | {:+.3} |",
+            r.figures.min_u_mid,
+            p.min_u_mid,
+            r.figures.min_u_mid - p.min_u_mid
+        );
+        let _ = writeln!(
+            md,
+            "| mean u/U0, x/H 1-2.5 | {:+.3} | {:+.3} | {:+.3} |",
+            r.figures.mean_u_mid,
+            p.mean_u_mid,
+            r.figures.mean_u_mid - p.mean_u_mid
+        );
+        let _ = writeln!(
+            md,
+            "| step vortex min u/U0 (x/H) | {:+.3} ({:.2}) | {:+.3} ({:.2}) | {:+.3} |",
+            r.figures.vortex_min_u,
+            r.figures.vortex_at_xh,
+            p.vortex_min_u,
+            p.vortex_at_xh,
+            r.figures.vortex_min_u - p.vortex_min_u
+        );
+        for (xh, d) in &profs {
+            let _ = writeln!(
+                md,
+                "| u/U0 profile x/H = {xh} | | | max abs {d:.3} {} |",
+                if *d <= AGREEMENT { "ok" } else { "FAIL" }
+            );
+        }
+        let _ = writeln!(md, "\n**{}**\n", if ok { "PASS" } else { "FAIL" });
+    }
+    if !any {
+        let _ = writeln!(md, "\nNo committed OpenFOAM result matches this mesh (keyed by nx, nz, fluid cells, H and the windward wall).");
+    }
+    for (name, text) in [("air-models.csv", csv), ("air-models.md", md)] {
+        let p = dir.join(name);
+        std::fs::write(&p, text).map_err(|e| StageError {
+            code: 1,
+            message: format!("{}: {e}", p.display()),
+        })?;
+    }
+    Ok(())
+}

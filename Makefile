@@ -67,3 +67,9 @@ bench-dem: deps
 
 clean:
 	rm -rf out
+
+# snowdrift's steady no-snow air vs OpenFOAM v1912 simpleFoam realizableKE on the same mesh
+# (issue 4); installs the Debian package openfoam if missing. About 20-30 min on 2 cores.
+.PHONY: bench-cfd
+bench-cfd:
+	python3 benches/bench_cfd.py --workdir out/bench-cfd

@@ -186,6 +186,10 @@ impl CfdSolver {
         let nu = self.fluid.nu;
         let (fu, fw) = (&self.w.fu, &self.w.fw);
         let old = if is_k { &self.w.k_old } else { &self.w.eps_old };
+        let inlet = match &self.bc.west {
+            SideBc::Inlet(p) => Some(if is_k { &p.k } else { &p.eps }),
+            _ => None,
+        };
         let phi = if is_k { &s.k } else { &s.eps };
         let conv = self.settings.turbulence_convection;
         let fl = |i: usize, k: usize| !g.solid[i + nx * k];
@@ -197,7 +201,13 @@ impl CfdSolver {
             } else {
                 (i, i - 1, (i + 1 < nx).then_some(i + 1))
             };
-            let up = u.filter(|&u| fl(u, k)).map(|u| (phi[u + nx * k], g.xc(u)));
+            // Beside the inlet the far-upwind value is the inlet's, on its face (a first-order
+            // face there would make the whole solution first order).
+            let up = match u {
+                Some(u) => fl(u, k).then(|| (phi[u + nx * k], g.xc(u))),
+                None if pos => inlet.map(|v| (v[k], g.xf[0])),
+                None => None,
+            };
             conv.correction(
                 up,
                 phi[c + nx * k],
@@ -224,10 +234,6 @@ impl CfdSolver {
             )
         };
         let gam = |c: usize| nu + s.nu_t[c] / sigma;
-        let inlet = match &self.bc.west {
-            SideBc::Inlet(p) => Some(if is_k { &p.k } else { &p.eps }),
-            _ => None,
-        };
         for k in 0..nz {
             for i in 0..nx {
                 let c = i + nx * k;

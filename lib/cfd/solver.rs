@@ -475,12 +475,14 @@ impl CfdSolver {
                     });
                 }
             }
+            // The monitor sees every iteration, the last one included.
+            let stop_now = stop(&r, s);
             let tol = self.settings.tol;
             if it > 5 && r.mass < tol && r.u < tol && r.w < tol && r.k < tol && r.eps < tol {
                 rep.converged = true;
                 break;
             }
-            if stop(&r, s) {
+            if stop_now {
                 rep.stopped_by_monitor = true;
                 break;
             }

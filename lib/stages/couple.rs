@@ -96,7 +96,11 @@ fn solver(ls: &LoadedScene, grid: &Grid) -> Result<CfdSolver, StageError> {
     .map_err(|e| StageError::bad_input(format!("{}: [air]: {e}", ls.path.display())))
 }
 
-/// The converged air without snow -> `<dir>/flow0.h5`.
+/// The converged air without snow -> `<dir>/flow0.h5`, with the u/U0 map of Fig. 13 beside it
+/// (`<dir>/u-flow0.svg`, `.png`). Runs to the residual tolerance; the steady criterion
+/// (drag on the building and min u/U0 over the lower roof each steady to 0.5 % over the last
+/// 10 % of iterations, `stages::air::SteadyMonitor`) is recorded in the root attributes
+/// (`steady_monitor_*`) and the diagnostics (`drag_n_per_m`, `min_u_over_u0`).
 pub fn flow_only(
     ls: &LoadedScene,
     grid: &Grid,
@@ -104,19 +108,11 @@ pub fn flow_only(
     dir: &Path,
     quiet: bool,
 ) -> Result<(PathBuf, FlowState, usize), StageError> {
-    let mut s = solver(ls, grid)?;
-    let mut state = s.initial_state();
-    let t0 = Instant::now();
-    let rep = s
-        .solve_steady(&mut state)
-        .map_err(|e| StageError::numerical(format!("steady air: {e}")))?;
-    if !rep.converged {
-        let r = rep.history.last().copied().unwrap_or_default();
-        return Err(StageError::numerical(format!(
-            "steady air did not converge in {} iterations (residuals mass {:.2e}, u {:.2e}, w {:.2e}; tolerance {:.1e})",
-            rep.iterations, r.mass, r.u, r.w, s.settings.tol
-        )));
-    }
+    use super::air;
+    use crate::checkpoint::write_attr_str;
+    let model = ls.scene.air.turbulence.clone();
+    let run = air::solve_monitored(ls, grid, &model, Settings::default(), false)?;
+    let (state, rep, mon) = (run.state, run.report, run.monitor);
     let mut hist = TimeSeries::new(&[
         ("iteration", "1"),
         ("mass", "1"),
@@ -124,9 +120,22 @@ pub fn flow_only(
         ("w", "1"),
         ("k", "1"),
         ("epsilon", "1"),
+        ("drag_n_per_m", "N/m"),
+        ("min_u_over_u0", "1"),
+        ("elapsed_s", "s"),
     ]);
     for (it, r) in rep.history.iter().enumerate() {
-        hist.push(&[it as f64, r.mass, r.u, r.w, r.k, r.eps]);
+        hist.push(&[
+            it as f64,
+            r.mass,
+            r.u,
+            r.w,
+            r.k,
+            r.eps,
+            mon.drag[it],
+            mon.min_u[it],
+            mon.elapsed_s[it],
+        ]);
     }
     let path = dir.join(FLOW0);
     let w = CheckpointWriter::create(
@@ -137,16 +146,55 @@ pub fn flow_only(
     w.save(grid)?;
     w.save(&state)?;
     w.save(&hist)?;
+    let drag = *mon.drag.last().unwrap_or(&f64::NAN);
+    let steady_at = mon.converged_at.unwrap_or(0) as u64;
+    let steady_s = mon.seconds_to_converge().unwrap_or(f64::NAN);
+    let attrs = (|| -> hdf5::Result<()> {
+        let root = w.root();
+        write_attr_str(root, "steady_turbulence", &model)?;
+        write_attr_u64(root, "steady_iterations", rep.iterations as u64)?;
+        write_attr_f64(root, "steady_seconds", run.wall_s)?;
+        write_attr_f64(
+            root,
+            "steady_seconds_per_iteration",
+            run.wall_s / rep.iterations.max(1) as f64,
+        )?;
+        write_attr_str(
+            root,
+            "steady_monitor_rule",
+            "drag on the building and min u/U0 on z = 1.05 H over the lower roof each within 0.5 % over the last 10 % of iterations (from iteration 100)",
+        )?;
+        write_attr_u64(root, "steady_monitor_converged_at", steady_at)?;
+        write_attr_f64(root, "steady_monitor_seconds", steady_s)?;
+        write_attr_f64(root, "drag_n_per_m", drag)?;
+        Ok(())
+    })();
+    attrs.map_err(|e| StageError {
+        code: 1,
+        message: format!("{}: {e}", path.display()),
+    })?;
     let path = w.commit()?;
     write_field_xdmf(&path, grid)?;
+    let frame = air::RoofFrame::from_scene(ls);
+    let map = air::write_u_map(
+        grid,
+        &state,
+        &frame,
+        &format!("u/U0 without snow ({model})"),
+        &dir.join("u-flow0"),
+    )?;
     if !quiet {
         println!(
-            "steady air: {} iterations in {:.1} s ({}), u_max {:.2} m/s -> {}",
+            "steady air: {} iterations in {:.1} s ({:.1} ms/iteration, {model}); steady by the drag/min-u criterion at {} ({:.1} s); drag {:.0} N/m, u_max {:.2} m/s -> {}, {}",
             rep.iterations,
-            t0.elapsed().as_secs_f64(),
-            ls.scene.air.turbulence,
+            run.wall_s,
+            1e3 * run.wall_s / rep.iterations.max(1) as f64,
+            mon.converged_at.map_or("-".into(), |n| format!("iteration {n}")),
+            steady_s,
+            drag,
             state.u.iter().fold(0.0f64, |m, v| m.max(v.abs())),
-            path.display()
+            path.display(),
+            map.png.display()
         );
     }
     Ok((path, state, rep.iterations))

@@ -155,6 +155,45 @@ def write_constant(case, prm):
         )
 
 
+def monitor_functions(mon, rho):
+    """Per-iteration monitors for the steady criterion of issue 4: the force on the building
+    patch (forces, rhoInf = rho; the mesh is one span thick, so divide by span for N/m) and the
+    velocity at probes on the line z = 1.05 H over the lower roof (cell values)."""
+    x0, h, x1, y = mon["x_windward_m"], mon["H_m"], mon["x_step_m"], mon["y_m"]
+    n = int(mon.get("probes", 61))
+    # end points 0.1 mm inside the walls so that every probe finds its cell
+    a, b = x0 + 1e-4, x1 - 1e-4
+    pts = "".join(f"            ({a + (b - a) * j / (n - 1):.6f} {y:.6f} {1.05 * h:.6f})\n" for j in range(n))
+    return f"""
+functions
+{{
+    forces
+    {{
+        type            forces;
+        libs            ("libforces.so");
+        writeControl    timeStep;
+        writeInterval   1;
+        patches         (building);
+        rho             rhoInf;
+        rhoInf          {rho};
+        CofR            (0 0 0);
+        log             false;
+    }}
+    roofLine
+    {{
+        type            probes;
+        libs            ("libsampling.so");
+        writeControl    timeStep;
+        writeInterval   1;
+        fields          (U);
+        probeLocations
+        (
+{pts}        );
+    }}
+}}
+"""
+
+
 def write_system(case, prm):
     d = os.path.join(case, "system")
     os.makedirs(d, exist_ok=True)
@@ -182,6 +221,9 @@ timePrecision   8;
 runTimeModifiable false;
 """
         )
+        mon = prm.get("monitor")
+        if mon:
+            f.write(monitor_functions(mon, prm["rho"]))
     with open(os.path.join(d, "fvSchemes"), "w") as f:
         f.write(header("dictionary", "system", "fvSchemes"))
         f.write(

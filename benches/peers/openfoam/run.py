@@ -22,7 +22,10 @@ for k and epsilon.  checkMesh must pass (else exit 3).
 Post-processing on the cell-centre field (bilinear between fluid cell centres):
   line.csv: u along z = H + 0.05 H over x/H = 0..3 (x from the lower roof's
       windward edge, H = lower roof height);
-  profiles.csv: u(z) at x/H = 0.5, 1, 1.5, 2, 2.5 from the roof to z = 3 H.
+  profiles.csv: u(z) at x/H = 0.5, 1, 1.5, 2, 2.5, 3 from the roof to z = 3 H.
+With "monitor": true in params.json the case also writes, every iteration, the force
+on the building (postProcessing/forces) and U at 61 probes on the line
+(postProcessing/roofLine), for the steady criterion of benches/bench_cfd.py.
   U0 = inlet u at z = H.
 Figures: leading-edge separation (a stretch of u < 0 on the line starting at
 x/H <= 0.5), its start and reattachment x/H (the sign change - to + ending that
@@ -51,7 +54,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import case as casemod  # noqa: E402
 from polymesh import StructuredMesh  # noqa: E402
 
-PROFILE_XH = [0.5, 1.0, 1.5, 2.0, 2.5]
+PROFILE_XH = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0]
 
 
 def fail(code, msg):
@@ -206,6 +209,13 @@ def main():
     x_w = float(prm.get("x_windward_m", x_w))
     h = float(prm.get("H_m", h))
 
+    if prm.get("monitor"):
+        prm["monitor"] = {
+            "x_windward_m": x_w,
+            "H_m": h,
+            "x_step_m": x_step if x_step is not None else x_w + 3.0 * h,
+            "y_m": 0.5 * span,
+        }
     case = os.path.join(a.workdir, "case")
     env = foam_env()
     if a.post_only:

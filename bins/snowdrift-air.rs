@@ -1,0 +1,95 @@
+//! The no-snow air per turbulence model (issue 4 validation): for a scene and mesh, the steady
+//! flow with each model -> DIR/air-models.csv, DIR/air-models.md, DIR/u-<model>.svg/png, with the
+//! wind tunnel's -0.4 and, when committed OpenFOAM results exist for this mesh, the comparison.
+
+use clap::Parser;
+use snowdrift::checkpoint::{CheckpointReader, Stage};
+use snowdrift::cli::{finish, init_threads, StageError};
+use snowdrift::mesh::Grid;
+use snowdrift::scene::Scene;
+use snowdrift::stages::air;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(name = "snowdrift-air", version)]
+struct Args {
+    /// Scene file (TOML).
+    #[arg(long)]
+    scene: PathBuf,
+    /// Mesh checkpoint from snowdrift-mesh.
+    #[arg(long)]
+    mesh: PathBuf,
+    /// Output directory.
+    #[arg(short, long, default_value = "air")]
+    output: PathBuf,
+    /// Comma-separated turbulence models.
+    #[arg(long, default_value = "realizable_ke,standard_ke,kato_launder")]
+    models: String,
+    /// Folder of committed OpenFOAM results (<Model>.json, <Model>_profiles.csv).
+    #[arg(long, default_value = "benches/peers/openfoam/results")]
+    peers: PathBuf,
+    /// Exit 1 when a model with an OpenFOAM result on this mesh is not within 10 % of it.
+    #[arg(long)]
+    strict: bool,
+    /// Validate the inputs, print the models and cells, and exit.
+    #[arg(long)]
+    dry_run: bool,
+    #[arg(long)]
+    quiet: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+fn run(a: Args) -> Result<(), StageError> {
+    init_threads(a.threads)?;
+    let scene = Scene::load(&a.scene)?;
+    let r = CheckpointReader::open(&a.mesh, &[Stage::Mesh])?;
+    r.require_scene(&scene)?;
+    let grid: Grid = r.restore()?;
+    drop(r);
+    let models: Vec<String> = a.models.split(',').map(|m| m.trim().to_string()).collect();
+    for m in &models {
+        snowdrift::cfd::Turbulence::from_name(m).map_err(StageError::bad_input)?;
+    }
+    if a.dry_run || !a.quiet {
+        println!(
+            "cells {} x {}; models {}",
+            grid.nx(),
+            grid.nz(),
+            models.join(", ")
+        );
+    }
+    if a.dry_run {
+        return Ok(());
+    }
+    let rows = air::compare_models(&scene, &grid, &models, &a.peers, &a.output, a.quiet)?;
+    let failed: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.agreement().is_some_and(|(_, _, ok)| !ok))
+        .map(|r| r.model.as_str())
+        .collect();
+    if !a.quiet {
+        println!(
+            "wrote {}/air-models.csv and air-models.md{}",
+            a.output.display(),
+            if failed.is_empty() {
+                String::new()
+            } else {
+                format!("; not within 10 % of OpenFOAM: {}", failed.join(", "))
+            }
+        );
+    }
+    if a.strict && !failed.is_empty() {
+        return Err(StageError {
+            code: 1,
+            message: format!("not within 10 % of OpenFOAM: {}", failed.join(", ")),
+        });
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    finish("snowdrift-air", run(Args::parse()))
+}

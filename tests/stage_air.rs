@@ -85,8 +85,8 @@ fn bubble_and_vortex_figures_of_a_known_line() {
     assert!((r.vortex_extent_h(3.0).unwrap() - 0.2).abs() < 0.02);
     // Minimum at the wall, x/H = 3: -(2.6)(0.2) = -0.52 (sampled at the last cell centre).
     assert!((r.vortex_min_u + 0.52).abs() < 0.04, "{}", r.vortex_min_u);
-    // Over x/H 1-2.5 the parabola's minimum is at x/H = 1: -(0.6)(-1.8) = 1.08.
-    assert!((r.min_u_mid - 1.08).abs() < 0.03);
+    // Over x/H 1-2.5 the (concave) parabola's minimum is at x/H = 2.5: -(2.1)(-0.3) = 0.63.
+    assert!((r.min_u_mid - 0.63).abs() < 0.04, "{}", r.min_u_mid);
     assert_eq!(r.profiles.len(), 6);
 }
 

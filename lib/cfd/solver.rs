@@ -69,7 +69,7 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             convection: Convection::VanLeer,
-            turbulence_convection: Convection::VanLeer,
+            turbulence_convection: Convection::Upwind,
             coupling: Coupling::Simplec,
             relax_u: 0.8,
             relax_p: 1.0,

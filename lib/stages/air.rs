@@ -356,6 +356,12 @@ pub fn solve_monitored(
 ) -> Result<MonitoredSolve, StageError> {
     let frame = RoofFrame::from_scene(ls);
     let fluid = super::couple::fluid(ls);
+    // k/eps by van Leer as OpenFOAM's limitedLinear (issue 4); the crate default stays upwind
+    // until the TVD k/eps start-up on the backward-facing step is made robust.
+    let settings = Settings {
+        turbulence_convection: crate::cfd::Convection::VanLeer,
+        ..settings
+    };
     let mut sv: CfdSolver =
         atmospheric_solver(grid, &super::couple::inlet(ls), model, fluid, settings)
             .map_err(|e| StageError::bad_input(format!("{}: [air]: {e}", ls.path.display())))?;

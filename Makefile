@@ -42,9 +42,14 @@ CRITERIA ?= $(SCENE:.toml=.criteria.toml)
 REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(OUT)/validation)
 
 # The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.
-validate: build $(OUT)/profile/metrics.json
+validate: build $(OUT)/profile/metrics.json $(OUT)/air/air-models.md
 	$(BIN)/snowdrift-validate report --scene $(SCENE) --criteria $(CRITERIA) --run $(OUT)/run \
-	  --profile $(OUT)/profile -o $(REPORT)
+	  --profile $(OUT)/profile --append $(OUT)/air/air-models.md -o $(REPORT)
+
+# The no-snow air for each turbulence option, against the wind tunnel's -0.4 and, on the Case 1
+# mesh, against OpenFOAM realizableKE (committed peer results).
+$(OUT)/air/air-models.md: $(OUT)/mesh.h5 $(BIN)/snowdrift-air
+	$(BIN)/snowdrift-air --scene $(SCENE) --mesh $(OUT)/mesh.h5 -o $(OUT)/air
 
 $(OUT)/mesh.h5: $(SCENE) $(BIN)/snowdrift-mesh
 	@mkdir -p $(OUT)

@@ -577,8 +577,19 @@ pub fn compare_models(
     let frame = RoofFrame::from_scene(ls);
     let fluid = super::couple::fluid(ls);
     let mut rows = Vec::new();
+    // A model whose steady solve diverges is a finding of the comparison, not a reason to drop
+    // the others: it is named with its diagnosis in the report and on stderr.
+    let mut failed: Vec<(String, String)> = Vec::new();
     for m in models {
-        let r = solve_monitored(ls, grid, m, Settings::default(), true)?;
+        let r = match solve_monitored(ls, grid, m, Settings::default(), true) {
+            Ok(r) => r,
+            Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
+                eprintln!("snowdrift-air: {m}: {}", e.message);
+                failed.push((m.clone(), e.message));
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         let figures = roof_figures(grid, &r.state, &frame);
         let turbulent = m != "laminar";
         let drag = building_drag(grid, &r.state, fluid.rho, fluid.nu, turbulent);
@@ -610,6 +621,18 @@ pub fn compare_models(
         });
     }
     write_report(&rows, &frame, grid, dir)?;
+    if !failed.is_empty() {
+        let md = dir.join("air-models.md");
+        let mut text = std::fs::read_to_string(&md).unwrap_or_default();
+        text.push_str("\nModels whose steady solve failed on this mesh (numerical failure, exit 3 in a stage):\n\n");
+        for (m, why) in &failed {
+            text.push_str(&format!("- {m}: {why}\n"));
+        }
+        std::fs::write(&md, text).map_err(|e| StageError {
+            code: 1,
+            message: format!("{}: {e}", md.display()),
+        })?;
+    }
     Ok(rows)
 }
 

@@ -8,6 +8,7 @@ use snowdrift::cfd::{
     BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence,
 };
 use snowdrift::mesh::Grid;
+use snowdrift::validation::ladder::{record, Rung};
 
 mod common;
 use common::{graded, join};
@@ -108,6 +109,15 @@ pub fn reattachment_with(model: &str, f: f64, settings: Settings) -> (f64, usize
 fn bfs_reattachment_realizable_ke() {
     let (xr, _, _) = reattachment("realizable_ke", 1.0);
     println!("realizable_ke: x_r/H = {xr:.2} (Driver & Seegmiller 6.26 +- 0.10; accepted 4.8-6.8)");
+    let _ = record(&Rung::new(
+        2,
+        "cfd_bfs::bfs_reattachment_realizable_ke",
+        "backward-facing step x_r/H, realizable k-epsilon",
+        xr,
+        5.8,
+        1.0,
+        "Driver & Seegmiller 1985: 6.26; accepted 4.8-6.8",
+    ));
     assert!((4.8..=6.8).contains(&xr), "x_r/H = {xr}");
 }
 

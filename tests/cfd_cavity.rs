@@ -5,6 +5,7 @@ use snowdrift::cfd::{
     BoundaryConditions, CfdSolver, Coupling, Fluid, Settings, SideBc, Turbulence,
 };
 use snowdrift::mesh::Grid;
+use snowdrift::validation::ladder::{record, Rung};
 
 fn read_csv(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let path = format!("{}/data/reference/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -102,6 +103,17 @@ fn cavity(re: f64, col: &str) -> (f64, f64) {
         .map(|r| (interp(&wp, r[0]) - r[j]).abs())
         .fold(0.0, f64::max);
     println!("Re {re}: max |u - Ghia| = {eu:.4}, max |v - Ghia| = {ew:.4} (limit 0.02)");
+    for (c, e) in [("u", eu), ("v", ew)] {
+        let _ = record(&Rung::new(
+            2,
+            "cfd_cavity",
+            &format!("lid-driven cavity Re {re}: max |{c} - Ghia| / lid speed"),
+            e,
+            0.0,
+            0.02,
+            "Ghia, Ghia & Shin 1982 (data/reference)",
+        ));
+    }
     (eu, ew)
 }
 

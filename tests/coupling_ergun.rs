@@ -22,6 +22,7 @@ use snowdrift::coupling::{
     Coupler, CouplingConfig, DragModel, EdgeRules, FluidProps, ParticleState,
 };
 use snowdrift::mesh::Grid;
+use snowdrift::validation::ladder::{record, Rung};
 use std::f64::consts::PI;
 
 const D: f64 = 3.0e-3;
@@ -340,6 +341,15 @@ fn ergun_pressure_drop_through_the_air_solver() {
             (grad / e - 1.0).abs() < 0.02,
             "interior {grad} vs Ergun {e}"
         );
+        let _ = record(&Rung::new(
+            3,
+            "coupling_ergun::ergun_pressure_drop_through_the_air_solver",
+            &format!("pressure drop / length through a fixed bed, eps = {eps} [Pa/m]"),
+            total,
+            e,
+            0.10 * e,
+            "Ergun (1952), Gidaspow drag through the air solver",
+        ));
         assert!(
             (total / e - 1.0).abs() < 0.10,
             "whole drop {total} vs Ergun {e}"

@@ -4,6 +4,7 @@
 
 use snowdrift::coupling::{Coupler, CouplingConfig, DragModel, ParticleState};
 use snowdrift::mesh::Grid;
+use snowdrift::validation::ladder::{record, Rung};
 use std::f64::consts::PI;
 
 const RHO_F: f64 = 1.225;
@@ -102,6 +103,15 @@ fn terminal_velocity_zhao2016() {
          DESIGN quote 1.10 m/s (deviation {:+.2} %)",
         100.0 * (v_root / 1.10 - 1.0)
     );
+    let _ = record(&Rung::new(
+        3,
+        "coupling_terminal_velocity",
+        "terminal velocity of a 3 mm, 30 kg/m^3 grain [m/s]",
+        v_sim,
+        v_root,
+        0.01 * v_root,
+        "root of Eq. (8) (DESIGN: about 1.10 m/s)",
+    ));
     assert!(
         (v_sim / v_root - 1.0).abs() < 0.01,
         "integrated {v_sim} vs root {v_root}"

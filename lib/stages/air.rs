@@ -354,12 +354,31 @@ pub fn solve_monitored(
     settings: Settings,
     stop_when_steady: bool,
 ) -> Result<MonitoredSolve, StageError> {
-    let frame = RoofFrame::from_scene(ls);
-    let fluid = super::couple::fluid(ls);
     // k/eps by van Leer as OpenFOAM's limitedLinear (issue 4); the crate default stays upwind
     // until the TVD k/eps start-up on the backward-facing step is made robust.
+    solve_monitored_with(
+        ls,
+        grid,
+        model,
+        settings,
+        stop_when_steady,
+        crate::cfd::Convection::VanLeer,
+    )
+}
+
+/// As `solve_monitored`, with the convection scheme of k and epsilon given.
+pub fn solve_monitored_with(
+    ls: &LoadedScene,
+    grid: &Grid,
+    model: &str,
+    settings: Settings,
+    stop_when_steady: bool,
+    turbulence_convection: crate::cfd::Convection,
+) -> Result<MonitoredSolve, StageError> {
+    let frame = RoofFrame::from_scene(ls);
+    let fluid = super::couple::fluid(ls);
     let settings = Settings {
-        turbulence_convection: crate::cfd::Convection::VanLeer,
+        turbulence_convection,
         ..settings
     };
     let mut sv: CfdSolver =
@@ -581,12 +600,26 @@ pub fn compare_models(
     // the others: it is named with its diagnosis in the report and on stderr.
     let mut failed: Vec<(String, String)> = Vec::new();
     for m in models {
-        let r = match solve_monitored(ls, grid, m, Settings::default(), true) {
-            Ok(r) => r,
+        // A model that diverges with van Leer k/epsilon is solved again with upwind k/epsilon (the
+        // scheme it was verified with on the backward-facing step) and labelled so.
+        let (r, label) = match solve_monitored(ls, grid, m, Settings::default(), true) {
+            Ok(r) => (r, m.clone()),
             Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
-                eprintln!("snowdrift-air: {m}: {}", e.message);
+                eprintln!(
+                    "snowdrift-air: {m}: {}; solving again with upwind k/epsilon",
+                    e.message
+                );
                 failed.push((m.clone(), e.message));
-                continue;
+                let upwind = crate::cfd::Convection::Upwind;
+                match solve_monitored_with(ls, grid, m, Settings::default(), true, upwind) {
+                    Ok(r) => (r, format!("{m} (upwind k/eps)")),
+                    Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
+                        eprintln!("snowdrift-air: {m} with upwind k/epsilon: {}", e.message);
+                        failed.push((format!("{m} (upwind k/eps)"), e.message));
+                        continue;
+                    }
+                    Err(e) => return Err(e),
+                }
             }
             Err(e) => return Err(e),
         };
@@ -602,7 +635,7 @@ pub fn compare_models(
         )?;
         if !quiet {
             println!(
-                "{m}: {} iterations in {:.1} s (steady by the drag/min-u criterion at {}), min u/U0 over x/H 1-2.5 {:+.3}, reattachment x/H {}",
+                "{label}: {} iterations in {:.1} s (steady by the drag/min-u criterion at {}), min u/U0 over x/H 1-2.5 {:+.3}, reattachment x/H {}",
                 r.report.iterations,
                 r.wall_s,
                 r.monitor.converged_at.map_or("-".into(), |n| n.to_string()),
@@ -611,7 +644,7 @@ pub fn compare_models(
             );
         }
         rows.push(ModelRow {
-            model: m.clone(),
+            model: label,
             iterations: r.report.iterations,
             steady_at: r.monitor.converged_at,
             wall_s: r.wall_s,
@@ -624,7 +657,10 @@ pub fn compare_models(
     if !failed.is_empty() {
         let md = dir.join("air-models.md");
         let mut text = std::fs::read_to_string(&md).unwrap_or_default();
-        text.push_str("\nModels whose steady solve failed on this mesh (numerical failure, exit 3 in a stage):\n\n");
+        text.push_str(
+            "\nSolves that failed on this mesh (numerical failure, exit 3 in a stage); a model \
+             marked (upwind k/eps) above was solved again with first-order k and epsilon:\n\n",
+        );
         for (m, why) in &failed {
             text.push_str(&format!("- {m}: {why}\n"));
         }

@@ -15,8 +15,16 @@ const COUPLE: &str = env!("CARGO_BIN_EXE_snowdrift-couple");
 /// (bed plus inflow), a short spin-up.
 fn tiny_scene(dir: &Path, name: &str, extra_couple: &str) -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("pipelines/quick.toml"))
+    // The quick scene's own output intervals give way to the tiny run's.
+    let quick: String = std::fs::read_to_string(root.join("pipelines/quick.toml"))
         .unwrap()
+        .lines()
+        .filter(|l| {
+            !l.starts_with("snapshot_interval_s") && !l.starts_with("checkpoint_interval_s")
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let text = quick
         .replace("name = \"quick\"", &format!("name = \"{name}\""))
         .replace("lower_roof_length_m = 0.9", "lower_roof_length_m = 0.12")
         .replace("initial_depth_m = 0.02", "initial_depth_m = 0.008")

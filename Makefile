@@ -19,6 +19,9 @@ help:
 	@echo "make bench                                  throughput benchmarks (not part of the tests)"
 	@echo "make bench-dem                              DEM throughput and settled packing vs LIGGGHTS (~15 min)"
 	@echo "make scaling                                cost per particle-step and per cell-step, 10^4 - 10^6 (~10 min)"
+	@echo "make stability                              DEM stability map: dt/T_R 0.05-2, cohesion on/off (~3 min)"
+	@echo "make bench-cfd                              steady air vs OpenFOAM simpleFoam on the same mesh (~25 min)"
+	@echo "make calibrate                              the Eq. (34) sweep of short coupled runs on the quick scene (~40 min)"
 
 # System packages: libhdf5 for the checkpoints, h5dump for inspecting them. Installed only if absent.
 deps:

@@ -125,7 +125,21 @@ pub fn recirculation(
     roof_length_over_h: f64,
     probe_height_over_h: f64,
 ) -> Recirculation {
-    let (x, u) = (&line.x_over_h, &line.u_over_u0);
+    zones_on(
+        &line.x_over_h,
+        &line.u_over_u0,
+        roof_length_over_h,
+        probe_height_over_h,
+    )
+}
+
+/// As `recirculation`, on samples u/U0 at x/H (increasing) given as slices.
+pub fn zones_on(
+    x: &[f64],
+    u: &[f64],
+    roof_length_over_h: f64,
+    probe_height_over_h: f64,
+) -> Recirculation {
     let crossing = |a: usize| x[a] + (x[a + 1] - x[a]) * u[a] / (u[a] - u[a + 1]);
     let mut zones = Vec::new();
     let mut open: Option<Zone> = None;

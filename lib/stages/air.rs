@@ -176,13 +176,13 @@ pub fn roof_figures(grid: &Grid, state: &FlowState, f: &RoofFrame) -> RoofFigure
     let (xh, ur) = line_u(&s, f);
     let step = f.step_xh();
     let n = xh.len();
-    let start = (0..n).find(|&j| ur[j] < 0.0 && xh[j] <= 0.5);
-    let mut reattach = None;
-    if let Some(st) = start {
-        if let Some(e) = (st..n).find(|&j| ur[j] >= 0.0) {
-            reattach = Some(xh[e - 1] + (xh[e] - xh[e - 1]) * (-ur[e - 1]) / (ur[e] - ur[e - 1]));
-        }
-    }
+    // The zones of reversed flow, found as the profile stage finds them on its probe line.
+    let rec = crate::profile::recirculation::zones_on(&xh, &ur, step, 0.05);
+    let bubble = rec.leading_edge_bubble.as_ref();
+    // A zone still open at the step (end = step exactly) has not reattached on the roof.
+    let reattach = bubble
+        .filter(|z| z.end_x_over_h < step)
+        .map(|z| z.end_x_over_h);
     let mid: Vec<f64> = (0..n)
         .filter(|&j| xh[j] >= 1.0 && xh[j] <= 2.5)
         .map(|j| ur[j])
@@ -194,21 +194,12 @@ pub fn roof_figures(grid: &Grid, state: &FlowState, f: &RoofFrame) -> RoofFigure
             vat = xh[j];
         }
     }
-    // The reversed stretch ending at the wall: walk back from the wall while u < 0.
-    let vortex_start = if ur[n - 1] < 0.0 || ur[n - 2] < 0.0 {
-        let last_neg = if ur[n - 1] < 0.0 { n - 1 } else { n - 2 };
-        let mut j = last_neg;
-        while j > 0 && ur[j - 1] < 0.0 {
-            j -= 1;
-        }
-        Some(if j == 0 {
-            0.0
-        } else {
-            xh[j - 1] + (xh[j] - xh[j - 1]) * ur[j - 1] / (ur[j - 1] - ur[j])
-        })
-    } else {
-        None
-    };
+    // The reversed stretch ending at the wall: reversed at the last or the last-but-one sample.
+    let vortex_start = rec
+        .step_vortex
+        .as_ref()
+        .filter(|z| z.end_x_over_h >= xh[n - 2])
+        .map(|z| z.start_x_over_h);
     let profiles = PROFILE_XH
         .iter()
         .map(|&px| {
@@ -222,8 +213,8 @@ pub fn roof_figures(grid: &Grid, state: &FlowState, f: &RoofFrame) -> RoofFigure
         })
         .collect();
     RoofFigures {
-        separated: start.is_some(),
-        bubble_start_xh: start.map(|j| xh[j]),
+        separated: bubble.is_some(),
+        bubble_start_xh: bubble.map(|z| z.start_x_over_h),
         reattachment_xh: reattach,
         min_u_mid: mid.iter().copied().fold(f64::INFINITY, f64::min),
         mean_u_mid: mid.iter().sum::<f64>() / mid.len().max(1) as f64,

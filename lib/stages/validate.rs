@@ -170,7 +170,14 @@ pub fn gather(profile: &Path, run: &Path) -> Result<Evidence, StageError> {
 
 /// Whether the run's last snapshots are stable by the criteria (for the run-on loop).
 pub fn is_stable(criteria: &Criteria, profile: &Path) -> Result<(bool, String), StageError> {
-    let m = metrics(profile)?;
+    stable_in(criteria, &metrics(profile)?, profile)
+}
+
+fn stable_in(
+    criteria: &Criteria,
+    m: &Metrics,
+    profile: &Path,
+) -> Result<(bool, String), StageError> {
     let s = &criteria.stable_state;
     let st = crate::profile::detect_stable(
         &m.evolution_times_s,
@@ -314,12 +321,9 @@ pub fn next_step(scene: &Scene, criteria: &Criteria, profile: &Path) -> Result<N
     if !profile.join("metrics.json").exists() {
         return Ok(Next::RunUntil(end));
     }
-    let (stable, text) = is_stable(criteria, profile)?;
-    let t = metrics(profile)?
-        .evolution_times_s
-        .last()
-        .copied()
-        .unwrap_or(0.0);
+    let m = metrics(profile)?;
+    let (stable, text) = stable_in(criteria, &m, profile)?;
+    let t = m.evolution_times_s.last().copied().unwrap_or(0.0);
     // Snapshots land on whole CFD steps, so the last one may fall a fraction of a step short of
     // the requested time: 1e-6 s is far below any CFD step.
     let slack = 1e-6;

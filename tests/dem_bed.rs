@@ -127,6 +127,45 @@ fn export_import_continue_equals_uninterrupted_run() {
     assert_eq!(full.removed, second.removed);
 }
 
+/// The settle stage removes fallen grains between steps and checkpoints right after: the pair
+/// histories are then keyed by id awaiting the next rebuild, and the export must carry them.
+#[test]
+fn export_right_after_a_removal_keeps_the_pair_histories() {
+    let make = || boxed_bed(1500, 0.04, 0.011, 0.3, ContactModelSpec::default(), 13).unwrap();
+    let n = 1500;
+    // Five grains at the bottom of the bed go (each in several contacts), as the settle stage
+    // drops grains that fell off the roof.
+    let drop_top = |w: &mut World| {
+        let mut z: Vec<f64> = w.particles.pos.iter().map(|p| p[2]).collect();
+        z.sort_by(f64::total_cmp);
+        let cut = z[5];
+        let keep: Vec<bool> = w.particles.pos.iter().map(|p| p[2] >= cut).collect();
+        w.remove_where_not(&keep);
+    };
+    let mut full = make();
+    pool(2).install(|| full.run(n).unwrap());
+    let before = full.export_state().pair_contacts.id_i.len();
+    drop_top(&mut full);
+    let state = full.export_state();
+    let after = state.pair_contacts.id_i.len();
+    pool(2).install(|| full.run(n).unwrap());
+
+    let mut second = make();
+    second.import_state(&state).unwrap();
+    pool(1).install(|| second.run(n).unwrap());
+    let same = fingerprint(&full) == fingerprint(&second)
+        && contacts(&full.export_state()) == contacts(&second.export_state());
+    println!(
+        "removal then export: {before} pair contacts before, {after} exported after removing the 5 lowest grains; continued run identical: {same}"
+    );
+    assert!(before > 300, "the bed must be in contact for the test to mean something");
+    assert!(
+        after + 60 >= before && after < before,
+        "the export after a removal lost pair histories: {after} of {before}"
+    );
+    assert!(same, "the run resumed from the export differs from the uninterrupted one");
+}
+
 #[test]
 fn import_rejects_inconsistent_state() {
     let mut w = boxed_bed(50, 0.02, 0.011, 0.1, ContactModelSpec::default(), 1).unwrap();

@@ -190,6 +190,13 @@ impl NeighbourList {
         self.reaction.clear();
     }
 
+    /// The id-keyed histories waiting for the next rebuild (after a removal or an import), if
+    /// the list is in that state: the pair arrays are empty then, so an export must read these.
+    /// May name particles removed since (they are never matched again).
+    pub fn pending_history(&self) -> Option<&[(u64, u64, V3)]> {
+        self.carry_preloaded.then_some(&self.carry[..])
+    }
+
     /// Key the histories of touching pairs by particle id (before array indices change, e.g. by
     /// removal); they are attached again at the next rebuild.
     pub fn stash_history(&mut self, ids: &[u64]) {

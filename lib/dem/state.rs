@@ -51,11 +51,26 @@ impl World {
     /// Export the full state.
     pub fn export_state(&self) -> DemState {
         let mut pc = PairContacts::default();
-        for k in 0..self.nl.n_pairs() {
-            if self.nl.touching[k] {
-                pc.id_i.push(self.particles.id[self.nl.pair_a[k] as usize]);
-                pc.id_j.push(self.particles.id[self.nl.pair_b[k] as usize]);
-                pc.disp.push(self.nl.hist[k]);
+        if let Some(pending) = self.nl.pending_history() {
+            // Between a removal (or an import) and the next rebuild the histories live keyed by
+            // id; without this an export there (the settle stage checkpoints right after
+            // dropping fallen grains) would lose every pair's tangential spring.
+            let present: std::collections::HashSet<u64> =
+                self.particles.id.iter().copied().collect();
+            for &(a, b, h) in pending {
+                if present.contains(&a) && present.contains(&b) {
+                    pc.id_i.push(a);
+                    pc.id_j.push(b);
+                    pc.disp.push(h);
+                }
+            }
+        } else {
+            for k in 0..self.nl.n_pairs() {
+                if self.nl.touching[k] {
+                    pc.id_i.push(self.particles.id[self.nl.pair_a[k] as usize]);
+                    pc.id_j.push(self.particles.id[self.nl.pair_b[k] as usize]);
+                    pc.disp.push(self.nl.hist[k]);
+                }
             }
         }
         let mut wc = WallContacts::default();

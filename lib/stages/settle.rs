@@ -7,7 +7,6 @@ use crate::checkpoint::{
     write_attr_u64, CheckpointReader, CheckpointWriter, Clock, Provenance, Stage,
 };
 use crate::cli::StageError;
-use crate::dem::blowup::kinetic_energy;
 use crate::dem::settle::{
     bed_diagnostics, fill_lattice, particles_for_depth, BedDiagnostics, FillRegion, FillSpec,
 };
@@ -167,6 +166,34 @@ fn drop_fallen(world: &mut World, ls: &LoadedScene) -> u64 {
     n
 }
 
+/// The lower roof as (x0, x1, z_roof) [m]: the bed whose rest the criterion waits for.
+fn roof_region(ls: &LoadedScene) -> (f64, f64, f64) {
+    let [x0, x1, _] = mesh::building_x(&ls.scene);
+    (x0, x1, ls.scene.geometry.lower_roof_height_m)
+}
+
+/// Mean kinetic energy (translation + rotation) per grain over the lower roof [J]. Grains past
+/// its edge are excluded: at the open windward edge the bed's face crumbles and grains keep
+/// dropping off for a long time, at about 0.8 m/s as they leave. On the Case 1 roof 1,000 such
+/// grains held 97 % of the bed's kinetic energy at 0.37 s while the mean over the roof had fallen
+/// to 2.7e-11 J, so a mean over every grain would not reach the threshold for seconds more.
+pub fn roof_kinetic_energy(p: &crate::dem::Particles, (x0, x1, z_roof): (f64, f64, f64)) -> f64 {
+    let mut ke = 0.0;
+    let mut n = 0usize;
+    for i in 0..p.len() {
+        let x = p.pos[i];
+        if x[0] < x0 || x[0] > x1 || x[2] <= z_roof {
+            continue;
+        }
+        let v = p.vel[i];
+        let w = p.omega[i];
+        ke += 0.5 * p.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+            + 0.5 * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / p.inv_inertia[i];
+        n += 1;
+    }
+    ke / n.max(1) as f64
+}
+
 /// Remove particles that fell off the lower roof while settling (they would lie on the ground);
 /// returns how many.
 fn remove_off_roof(world: &mut World, ls: &LoadedScene) -> u64 {
@@ -255,8 +282,7 @@ pub fn run(
             })?;
         }
         drop_fallen(&mut world, ls);
-        let (kt, kr) = kinetic_energy(&world.particles);
-        let ke = (kt + kr) / world.particles.len().max(1) as f64;
+        let ke = roof_kinetic_energy(&world.particles, roof_region(ls));
         let peak = world.last_step().overlap_peak;
         series.push(&[
             world.time_s,
@@ -334,4 +360,28 @@ pub fn run(
         n_filled: spec.n_particles,
         output: out,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::roof_kinetic_energy;
+    use crate::dem::Particles;
+
+    #[test]
+    fn grains_past_the_roof_edge_do_not_count() {
+        let mut p = Particles::default();
+        // Two grains at rest on the roof (x 1..3 m above z 0.5 m), one leaving the edge at 0.8 m/s.
+        for x in [[1.5, 0.0, 0.6], [2.5, 0.0, 0.6], [0.98, 0.0, 0.55]] {
+            p.push(x, 0.0015, 30.0, 0);
+        }
+        p.vel[0] = [1e-3, 0.0, 0.0];
+        p.vel[2] = [-0.8, 0.0, -0.1];
+        let m = p.mass[0];
+        let want = 0.5 * m * 1e-6 / 2.0;
+        let got = roof_kinetic_energy(&p, (1.0, 3.0, 0.5));
+        assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
+        // Every grain on the roof: the falling one dominates.
+        let all = roof_kinetic_energy(&p, (0.0, 3.0, 0.5));
+        assert!(all > 1e4 * got, "{all} vs {got}");
+    }
 }

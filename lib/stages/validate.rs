@@ -150,7 +150,11 @@ fn flow(dir: &Path) -> Result<Option<(Recirculation, Recirculation)>, StageError
 }
 
 /// The evidence of a finished run, from the profile and run directories.
-pub fn gather(profile: &Path, run: &Path) -> Result<Evidence, StageError> {
+pub fn gather(
+    profile: &Path,
+    run: &Path,
+    grains_per_particle: f64,
+) -> Result<Evidence, StageError> {
     let m = metrics(profile)?;
     let prof = csv_columns(&profile.join("profile.csv"), &["x_over_h", "s_over_sd"])?;
     let (rows, worst) = balance(run)?;
@@ -163,6 +167,7 @@ pub fn gather(profile: &Path, run: &Path) -> Result<Evidence, StageError> {
         evolution_s_over_smax: m.evolution_s_over_smax,
         balance: rows,
         max_momentum_imbalance: worst,
+        grains_per_particle,
         flow_without_snow: fl.as_ref().map(|f| f.0.clone()),
         flow_with_snow: fl.map(|f| f.1),
     })
@@ -226,7 +231,8 @@ const PICTURES: [(&str, &str); 5] = [
 pub fn run(o: &ValidateOptions) -> Result<Vec<Verdict>, StageError> {
     let scene = Scene::load(&o.scene)?;
     let criteria = Criteria::load(&o.criteria)?;
-    let evidence = gather(&o.profile, &o.run)?;
+    let cg = super::dem_setup::coarse_grain(&scene.scene).grains_per_parcel();
+    let evidence = gather(&o.profile, &o.run, cg)?;
     let verdicts = judge(&criteria, &evidence);
     let (rungs, problems) = ladder::read_all(&o.ladder);
     let staging = Staging::new(&o.output, "validate")?;

@@ -17,8 +17,11 @@ pub struct Evidence {
     /// s/s_max per snapshot, with the snapshot times.
     pub evolution_times_s: Vec<f64>,
     pub evolution_s_over_smax: Vec<Vec<f64>>,
-    /// The run's diagnostics (one entry per CFD step).
+    /// The run's diagnostics (one entry per CFD step), counted in simulated particles.
     pub balance: Vec<BalanceRow>,
+    /// Grains one simulated particle stands for: l^3 under coarse graining
+    /// (`[dem] coarse_grain_factor` l), else 1. Table 3's n_C counts grains.
+    pub grains_per_particle: f64,
     /// Largest relative momentum imbalance of the exchange over the run.
     pub max_momentum_imbalance: f64,
     /// Reversed flow on the probe line, with and without snow (None: no fluid maps).
@@ -258,10 +261,17 @@ fn particles(c: &Criteria, e: &Evidence) -> Verdict {
     let (ok, measured, expected) = match (last, p.expected) {
         (None, _) => (false, "no diagnostics".into(), "-".into()),
         (Some(n), Some(x)) => {
-            let rel = (n - x as f64) / x as f64;
+            let g = e.grains_per_particle;
+            let grains = n * g;
+            let rel = (grains - x as f64) / x as f64;
+            let count = if g == 1.0 {
+                format!("{n}")
+            } else {
+                format!("{n} parcels x {g} = {grains} grains")
+            };
             (
                 rel.abs() <= p.relative_tolerance,
-                format!("{n} on the roof ({:+.1} %)", 100.0 * rel),
+                format!("{count} on the roof ({:+.1} %)", 100.0 * rel),
                 format!(
                     "{x} +- {:.0} % (Table 3, n_C)",
                     100.0 * p.relative_tolerance
@@ -391,6 +401,7 @@ mod tests {
                 },
             ],
             max_momentum_imbalance: 1e-15,
+            grains_per_particle: 1.0,
             flow_with_snow: Some(rec(Some(zone(0.1, 0.5, -0.1)), Some(zone(2.6, 3.0, -0.05)))),
             flow_without_snow: Some(rec(Some(zone(0.1, 0.8, -0.2)), Some(zone(2.4, 3.0, -0.09)))),
         }
@@ -454,6 +465,19 @@ mod tests {
         let mut e = drift();
         e.balance[1].on_roof -= 12_472.0;
         e.balance[1].removed += 12_472.0;
+        fails(&e, "4");
+        // (4) under coarse graining l = 2 the parcels count 8 grains each: 124,000 / 8 parcels
+        // pass, the same parcel count read as grains fails.
+        let mut e = drift();
+        for r in &mut e.balance {
+            r.on_roof /= 8.0;
+            r.airborne /= 8.0;
+            r.removed /= 8.0;
+        }
+        e.grains_per_particle = 8.0;
+        let v = judge(&case1(), &e);
+        assert_eq!(v.iter().find(|v| v.id == "4").unwrap().status, Status::Pass);
+        e.grains_per_particle = 1.0;
         fails(&e, "4");
         // (5) the vortex with snow stronger than without by more than 0.02 U0.
         let mut e = drift();

@@ -248,14 +248,16 @@ impl Roof {
             resting_speed: ls.scene.profile.resting_speed_m_s,
         }
     }
-    /// Resting on the lower roof: over it, below the higher roof, slower than the resting speed.
-    fn holds(&self, p: [f64; 3], v: [f64; 3]) -> bool {
+    /// On the lower roof: over it, below the higher roof, and either in contact with a grain or
+    /// a wall (held in the bed, also while it creeps under the wind) or slower than the resting
+    /// speed. A grain in flight over the roof is airborne.
+    fn holds(&self, p: [f64; 3], v: [f64; 3], touching: bool) -> bool {
         let speed2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
         p[0] >= self.x0
             && p[0] <= self.x1
             && p[2] > self.z_roof
             && p[2] < self.z_step
-            && speed2 < self.resting_speed * self.resting_speed
+            && (touching || speed2 < self.resting_speed * self.resting_speed)
     }
 }
 
@@ -286,6 +288,8 @@ pub struct CoupledRun {
     /// Turbulent dispersion (discrete random walk), when the scene asks for it.
     dispersion: Option<RandomWalk>,
     turb: TurbulenceAtParticles,
+    /// Contact flags for the particle balance (found from positions, so a restart counts alike).
+    balance_contacts: ContactFinder,
 }
 
 /// k, epsilon, slip speed and relaxation time at each particle, for the random walk, the
@@ -413,6 +417,7 @@ impl CoupledRun {
             v: [vec![], vec![], vec![]],
             occupied: vec![],
             turb: Default::default(),
+            balance_contacts: ContactFinder::default(),
         };
         run.flow.time = 0.0;
         run.flow.steps = 0;
@@ -508,6 +513,7 @@ impl CoupledRun {
             v: [vec![], vec![], vec![]],
             occupied: vec![],
             turb: Default::default(),
+            balance_contacts: ContactFinder::default(),
         })
     }
 
@@ -735,11 +741,19 @@ impl CoupledRun {
         );
     }
 
-    /// Counts of the particle balance: (on roof, airborne, removed, inserted).
-    pub fn balance(&self) -> (u64, u64, u64, u64) {
+    /// Counts of the particle balance: (on roof, airborne, removed, inserted); on the roof by
+    /// [`Roof::holds`], airborne every other grain still in the domain.
+    pub fn balance(&mut self) -> (u64, u64, u64, u64) {
         let p = &self.world.particles;
+        self.balance_contacts.update(
+            &p.pos,
+            &p.radius,
+            &self.world.walls,
+            self.world.config.domain.span_m,
+        );
+        let touching = &self.balance_contacts.touching;
         let on_roof = (0..p.len())
-            .filter(|&i| self.roof.holds(p.pos[i], p.vel[i]))
+            .filter(|&i| self.roof.holds(p.pos[i], p.vel[i], touching[i]))
             .count() as u64;
         let inserted = self.inflow.as_ref().map_or(0, |f| f.inserted_total());
         (

@@ -431,3 +431,41 @@ fn a_cfd_step_beyond_the_courant_limit_stops_the_run_by_name() {
     assert_eq!(code, 3, "{o}");
     assert!(o.contains("Courant") && o.contains("CFD step 0"), "{o}");
 }
+
+#[test]
+fn the_bed_does_not_enter_the_first_step_as_a_mass_sink() {
+    // No spin-up: the first recorded CFD step is the first one after the no-snow precursor
+    // (alpha_F = 1). The bed was there before the wind, so d(alpha_F)/dt of Eq. (1) must see
+    // no jump from 1 to the bed's 0.45: the first step's Courant number equals the next ones'.
+    // With the jump the air rushed into the bed (Case 1: cell Courant 34 against 0.6).
+    let c = prepare("sink", "spinup_time_s = 0.0");
+    let run_dir = c.dir.join("run");
+    let (code, o) = run(
+        COUPLE,
+        &[
+            "--scene",
+            &c.scene,
+            "--mesh",
+            &c.mesh,
+            "--bed",
+            &c.bed,
+            "-o",
+            run_dir.to_str().unwrap(),
+            "--max-cfd-steps",
+            "3",
+            "--quiet",
+        ],
+    );
+    assert_eq!(code, 75, "{o}");
+    let f = latest_in(&run_dir, "ckpt").unwrap();
+    let r = CheckpointReader::open(&f, &[Stage::Couple]).unwrap();
+    let ts: TimeSeries = r.restore().unwrap();
+    let cfl = ts.column("cfl").unwrap().to_vec();
+    let a_min = ts.column("alpha_f_min").unwrap().to_vec();
+    println!("first steps: cell Courant {cfl:?}, min alpha_F {a_min:?}");
+    assert!(a_min[1] < 0.7, "the bed must be in the air's cells: {a_min:?}");
+    assert!(
+        cfl[1] < 1.1 * cfl[2] && cfl[1] > 0.0,
+        "the first step's Courant number jumps: {cfl:?}"
+    );
+}

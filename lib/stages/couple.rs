@@ -567,6 +567,13 @@ impl CoupledRun {
         self.flow
             .alpha_f
             .copy_from_slice(&self.coupler.void_fraction.alpha_f);
+        if self.flow.steps == 0 {
+            // The bed was on the roof before the wind: the no-snow precursor's alpha_F = 1 must
+            // not enter d(alpha_F)/dt of Eq. (1) as the bed appearing within one step. That
+            // mass sink of (1 - 0.44)/dt_cfd in every bed cell drove a cell Courant number of 34
+            // at the first spin-up step of Case 1. Later steps see only real changes.
+            self.flow.alpha_f_old.copy_from_slice(&self.flow.alpha_f);
+        }
         self.coupler
             .update_pressure_gradient(&self.grid, &self.flow.p)
             .map_err(|e| num("pressure gradient", &e))?;

@@ -85,7 +85,7 @@ fn run(a: Args) -> Result<(), StageError> {
             s.steps,
             s.time_s,
             secs,
-            s.bed.n_particles as f64 * s.steps as f64 / secs.max(1e-9),
+            s.bed.n_particles as f64 * s.steps_this_run as f64 / secs.max(1e-9),
             s.bed.n_particles,
             s.n_filled,
             s.removed_off_roof,

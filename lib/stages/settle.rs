@@ -38,6 +38,8 @@ pub struct SettleOptions {
 #[derive(Clone, Debug)]
 pub struct SettleSummary {
     pub steps: u64,
+    /// Steps taken by this invocation (fewer than `steps` after a resume).
+    pub steps_this_run: u64,
     pub time_s: f64,
     pub converged: bool,
     pub bed: BedDiagnostics,
@@ -352,6 +354,7 @@ pub fn run(
     let bed = bed_diagnostics(&world, x0, x1, ls.scene.geometry.lower_roof_height_m);
     Ok(SettleSummary {
         steps: world.step,
+        steps_this_run: world.step - start_step,
         time_s: world.time_s,
         converged,
         bed,

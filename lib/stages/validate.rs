@@ -231,7 +231,10 @@ const PICTURES: [(&str, &str); 5] = [
 pub fn run(o: &ValidateOptions) -> Result<Vec<Verdict>, StageError> {
     let scene = Scene::load(&o.scene)?;
     let criteria = Criteria::load(&o.criteria)?;
-    let cg = super::dem_setup::coarse_grain(&scene.scene).grains_per_parcel();
+    let span = scene.scene.geometry.span_m;
+    let cg = super::dem_setup::coarse_grain(&scene.scene).grains_per_parcel()
+        * criteria.particles_on_roof.span_m.unwrap_or(span)
+        / span;
     let evidence = gather(&o.profile, &o.run, cg)?;
     let verdicts = judge(&criteria, &evidence);
     let (rungs, problems) = ladder::read_all(&o.ladder);

@@ -74,6 +74,10 @@ pub struct ParticlesOnRoof {
     /// None: the scene has no published count; the measured one is reported.
     pub expected: Option<u64>,
     pub relative_tolerance: f64,
+    /// Spanwise width of the slab `expected` counts [m] (the count scales with it). None: the
+    /// scene's own span.
+    #[serde(default)]
+    pub span_m: Option<f64>,
 }
 
 /// (5) The flow over the lower roof with snow against the flow without it (Sect. 4.7): the step
@@ -147,6 +151,9 @@ impl Criteria {
         positive("stable_state.extend_s", s.extend_s)?;
         positive("stable_state.cap_time_s", s.cap_time_s)?;
         let p = &self.particles_on_roof;
+        if let Some(w) = p.span_m {
+            positive("particles_on_roof.span_m", w)?;
+        }
         if !(p.relative_tolerance > 0.0 && p.relative_tolerance < 1.0) {
             return Err(range(
                 file,

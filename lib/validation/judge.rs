@@ -19,8 +19,9 @@ pub struct Evidence {
     pub evolution_s_over_smax: Vec<Vec<f64>>,
     /// The run's diagnostics (one entry per CFD step), counted in simulated particles.
     pub balance: Vec<BalanceRow>,
-    /// Grains one simulated particle stands for: l^3 under coarse graining
-    /// (`[dem] coarse_grain_factor` l), else 1. Table 3's n_C counts grains.
+    /// Grains of the expected count's slab one simulated particle stands for: l^3 under coarse
+    /// graining (`[dem] coarse_grain_factor` l) times (the count's span / the scene's span);
+    /// 1 for Case 1 as the paper ran it. Table 3's n_C counts grains in its slab.
     pub grains_per_particle: f64,
     /// Largest relative momentum imbalance of the exchange over the run.
     pub max_momentum_imbalance: f64,
@@ -267,7 +268,7 @@ fn particles(c: &Criteria, e: &Evidence) -> Verdict {
             let count = if g == 1.0 {
                 format!("{n}")
             } else {
-                format!("{n} parcels x {g} = {grains} grains")
+                format!("{n} simulated x {g:.4} = {grains:.0} grains of the paper's slab")
             };
             (
                 rel.abs() <= p.relative_tolerance,

@@ -43,7 +43,8 @@ test: build
 # by the criteria file (pipelines/<scene>.criteria.toml), at most to the criteria's cap; the report
 # judges the criteria and fails the target (exit 1) if a required one fails.
 CRITERIA ?= $(SCENE:.toml=.criteria.toml)
-REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(OUT)/validation)
+# The paper's case reports into validation/, its coarse-grained run into validation/case1-cg2/.
+REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(if $(filter pipelines/tsuchiya2002-cg2.toml,$(SCENE)),validation/case1-cg2,$(OUT)/validation))
 
 # The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.
 validate: build $(OUT)/profile/metrics.json $(OUT)/air/air-models.md

@@ -38,6 +38,11 @@ struct Args {
     /// splitting a run across jobs).
     #[arg(long)]
     max_steps: Option<u64>,
+    /// Settle at most to this simulated time [s] instead of settle.max_time_s (not part of the
+    /// scene, so a restart of the same scene can take it). On reaching it the state is written
+    /// to the output with `converged = 0` and the stage exits 3, as at settle.max_time_s.
+    #[arg(long)]
+    max_time_s: Option<f64>,
     /// Validate the inputs, print the particle count and the time step, and exit.
     #[arg(long)]
     dry_run: bool,
@@ -72,6 +77,7 @@ fn run(a: Args) -> Result<(), StageError> {
         resume: a.resume.clone(),
         quiet: a.quiet,
         max_steps_now: a.max_steps,
+        max_time_s: a.max_time_s,
     };
     let started = std::time::Instant::now();
     let s = settle::run(&scene, &grid, &a.mesh, &opt, &stop)?;
@@ -81,7 +87,7 @@ fn run(a: Args) -> Result<(), StageError> {
             "{} after {} steps ({:.4} s simulated, {:.1} s wall, {:.3e} particle-steps/s): {} particles on the roof \
              ({} filled, {} fell off), surface {:.4} m, solid fraction {:.3} (core {:.3}), coordination {:.2}, \
              KE/particle {:.2e} J -> {}",
-            if s.converged { "settled" } else { "NOT settled (settle.max_time_s reached)" },
+            if s.converged { "settled" } else { "NOT settled (max time reached)" },
             s.steps,
             s.time_s,
             secs,
@@ -99,9 +105,12 @@ fn run(a: Args) -> Result<(), StageError> {
     }
     if !s.converged {
         return Err(StageError::numerical(format!(
-            "the bed did not come to rest within settle.max_time_s = {} s (KE/particle {:.2e} J, threshold {:.2e} J); \
+            "the bed did not come to rest within {} = {} s (KE/particle {:.2e} J, threshold {:.2e} J); \
              {} holds the state",
-            scene.scene.settle.max_time_s, s.bed.ke_per_particle_j, scene.scene.settle.ke_threshold_j, s.output.display()
+            if a.max_time_s.is_some() { "--max-time-s" } else { "settle.max_time_s" },
+            a.max_time_s.unwrap_or(scene.scene.settle.max_time_s), s.bed.ke_per_particle_j,
+            scene.scene.settle.ke_threshold_j * snowdrift::stages::dem_setup::coarse_grain(&scene.scene).grains_per_parcel(),
+            s.output.display()
         )));
     }
     Ok(())

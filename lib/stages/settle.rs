@@ -32,6 +32,8 @@ pub struct SettleOptions {
     pub quiet: bool,
     /// Stop after this many steps in this invocation (tests of the restart contract).
     pub max_steps_now: Option<u64>,
+    /// Overrides `settle.max_time_s` [s] for this invocation.
+    pub max_time_s: Option<f64>,
 }
 
 /// What the stage did.
@@ -257,7 +259,7 @@ pub fn run(
     }
 
     let s = &ls.scene.settle;
-    let max_steps = (s.max_time_s / dt.dt_s).ceil() as u64;
+    let max_steps = (opt.max_time_s.unwrap_or(s.max_time_s) / dt.dt_s).ceil() as u64;
     // The bed must have fallen before it can be at rest: at least the free-fall time of the
     // lattice's top layer onto the roof.
     let fill_height = world.particles.pos.iter().map(|p| p[2]).fold(0.0, f64::max)

@@ -480,3 +480,40 @@ fn model_names_are_checked() {
     let e = ContactModelSpec::from_names("hertz_mindlin", "none", "epsd", false).unwrap_err();
     assert!(e.contains("cdt"), "{e}");
 }
+
+#[test]
+fn wall_impact_peak_overlap_matches_hertz() {
+    // A snow grain thrown at the concrete roof (e = 1, no friction, no gravity): the largest
+    // overlap / radius against (5 pi rho v^2 / (4 E*))^(2/5), the figure the coupled stage's
+    // overlap test allows for (stages::dem_setup::wall_impact_overlap_ratio). E* here is the
+    // snow-concrete pair's, which tends to E / (1 - nu^2) of the snow.
+    let mats = table(1.0, 0.0, 0.0, 0.0);
+    let e_star = mats.pair(0, 1).e_star;
+    let snow = Material::snow_zhao2016();
+    let m = snow.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    for &v in &[1.0, 3.0, 10.0] {
+        let tc = hertz_duration(m, R, e_star, v);
+        let dt = tc / 200.0;
+        let mut w = world(table(1.0, 0.0, 0.0, 0.0), spec(false, false, false), 0.0, dt, true);
+        w.config.blowup.max_overlap_ratio = 0.95;
+        w.config.blowup.ke_window_steps = 0;
+        let a = w.add_particle([0.0, 0.5 * W, R + 0.2 * v * tc], R, 0).unwrap();
+        let i = idx(&w, a);
+        w.particles.vel[i] = [0.0, 0.0, -v];
+        w.invalidate();
+        let mut peak: f64 = 0.0;
+        for _ in 0..1000 {
+            w.step().unwrap();
+            let i = idx(&w, a);
+            peak = peak.max((R - w.particles.pos[i][2]) / R);
+        }
+        let want = (5.0 * std::f64::consts::PI * snow.density_kg_m3 * v * v / (4.0 * e_star))
+            .powf(0.4);
+        let formula = snowdrift::stages::dem_setup::wall_impact_overlap_ratio(&snow, v);
+        println!(
+            "wall impact at {v} m/s: peak overlap/R {peak:.5}, Hertz {want:.5} (snow on a rigid wall {formula:.5})"
+        );
+        assert!((peak / want - 1.0).abs() < 0.01, "{peak} vs {want}");
+        assert!((formula / want - 1.0).abs() < 0.01, "{formula} vs {want}");
+    }
+}

@@ -151,16 +151,32 @@ pub fn blowup_limits(s: &Scene) -> BlowupLimits {
 /// mean grain moves at a tenth of the reference wind speed v_b (0.5 m (0.1 v_b)^2 per
 /// particle, 1.2e-6 J for a 3 mm grain at 24 m/s). The default floor (a grain at 0.07 m/s)
 /// tripped at the onset of erosion on the quick roof; a numerical blow-up still grows past
-/// this floor within a window, and the speed and overlap tests are unchanged.
-pub fn coupled_blowup_limits(s: &Scene, particle_density_kg_m3: f64) -> BlowupLimits {
+/// this floor within a window.
+///
+/// The overlap test allows what a grain of this soft snow reaches when the wind throws it
+/// at a rigid wall at v_b: the Hertz peak overlap of a sphere on a half-space,
+/// delta/R = (5 pi rho v^2 / (4 E*))^(2/5), E* = E / (1 - nu^2) (Johnson 1985, Sect. 11.4;
+/// independent of R, so of coarse graining), with a margin of 1.2, never below the default
+/// 0.1 and at most 0.9. For Zhao et al.'s snow (E = 2.86e5 Pa, 30 kg/m^3) 0.1 is reached
+/// at 2.9 m/s: Case 1 (l = 2) stopped at t = 0.26 s on a parcel at 0.104 against the step's
+/// wall. At 24 m/s the limit is 0.66; a numerical blow-up grows past any of these.
+pub fn coupled_blowup_limits(s: &Scene, particle: &Material) -> BlowupLimits {
     let b = blowup_limits(s);
     let d = diameters(s).mean_m;
-    let m = particle_density_kg_m3 * std::f64::consts::PI / 6.0 * d * d * d;
+    let m = particle.density_kg_m3 * std::f64::consts::PI / 6.0 * d * d * d;
     let v = 0.1 * s.inlet.reference_speed_m_s;
     BlowupLimits {
         ke_floor_j: b.ke_floor_j.max(0.5 * m * v * v),
+        max_overlap_ratio: (1.2 * wall_impact_overlap_ratio(particle, s.inlet.reference_speed_m_s))
+            .clamp(b.max_overlap_ratio, 0.9),
         ..b
     }
+}
+
+/// Hertz peak overlap / radius of a sphere of `m` hitting a rigid half-space at `v_m_s`.
+pub fn wall_impact_overlap_ratio(m: &Material, v_m_s: f64) -> f64 {
+    let e_star = m.youngs_modulus_pa / (1.0 - m.poisson_ratio * m.poisson_ratio);
+    (5.0 * std::f64::consts::PI * m.density_kg_m3 * v_m_s * v_m_s / (4.0 * e_star)).powf(0.4)
 }
 
 /// An empty world of the scene: walls, materials, domain from the mesh, seeded generator.

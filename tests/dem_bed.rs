@@ -158,12 +158,18 @@ fn export_right_after_a_removal_keeps_the_pair_histories() {
     println!(
         "removal then export: {before} pair contacts before, {after} exported after removing the 5 lowest grains; continued run identical: {same}"
     );
-    assert!(before > 300, "the bed must be in contact for the test to mean something");
+    assert!(
+        before > 300,
+        "the bed must be in contact for the test to mean something"
+    );
     assert!(
         after + 60 >= before && after < before,
         "the export after a removal lost pair histories: {after} of {before}"
     );
-    assert!(same, "the run resumed from the export differs from the uninterrupted one");
+    assert!(
+        same,
+        "the run resumed from the export differs from the uninterrupted one"
+    );
 }
 
 #[test]

@@ -494,10 +494,18 @@ fn wall_impact_peak_overlap_matches_hertz() {
     for &v in &[1.0, 3.0, 10.0] {
         let tc = hertz_duration(m, R, e_star, v);
         let dt = tc / 200.0;
-        let mut w = world(table(1.0, 0.0, 0.0, 0.0), spec(false, false, false), 0.0, dt, true);
+        let mut w = world(
+            table(1.0, 0.0, 0.0, 0.0),
+            spec(false, false, false),
+            0.0,
+            dt,
+            true,
+        );
         w.config.blowup.max_overlap_ratio = 0.95;
         w.config.blowup.ke_window_steps = 0;
-        let a = w.add_particle([0.0, 0.5 * W, R + 0.2 * v * tc], R, 0).unwrap();
+        let a = w
+            .add_particle([0.0, 0.5 * W, R + 0.2 * v * tc], R, 0)
+            .unwrap();
         let i = idx(&w, a);
         w.particles.vel[i] = [0.0, 0.0, -v];
         w.invalidate();
@@ -507,8 +515,8 @@ fn wall_impact_peak_overlap_matches_hertz() {
             let i = idx(&w, a);
             peak = peak.max((R - w.particles.pos[i][2]) / R);
         }
-        let want = (5.0 * std::f64::consts::PI * snow.density_kg_m3 * v * v / (4.0 * e_star))
-            .powf(0.4);
+        let want =
+            (5.0 * std::f64::consts::PI * snow.density_kg_m3 * v * v / (4.0 * e_star)).powf(0.4);
         let formula = snowdrift::stages::dem_setup::wall_impact_overlap_ratio(&snow, v);
         println!(
             "wall impact at {v} m/s: peak overlap/R {peak:.5}, Hertz {want:.5} (snow on a rigid wall {formula:.5})"

@@ -463,7 +463,10 @@ fn the_bed_does_not_enter_the_first_step_as_a_mass_sink() {
     let cfl = ts.column("cfl").unwrap().to_vec();
     let a_min = ts.column("alpha_f_min").unwrap().to_vec();
     println!("first steps: cell Courant {cfl:?}, min alpha_F {a_min:?}");
-    assert!(a_min[1] < 0.7, "the bed must be in the air's cells: {a_min:?}");
+    assert!(
+        a_min[1] < 0.7,
+        "the bed must be in the air's cells: {a_min:?}"
+    );
     assert!(
         cfl[1] < 1.1 * cfl[2] && cfl[1] > 0.0,
         "the first step's Courant number jumps: {cfl:?}"

@@ -413,21 +413,7 @@ fn a_cfd_step_beyond_the_courant_limit_stops_the_run_by_name() {
     // Courant number near 12 (0.59 at 50 steps): the guard of the stability map must stop the
     // run with exit 3 and name the quantity, before any particle moves.
     let c = prepare("courant", "dem_steps_per_cfd_step = 1000");
-    let run_dir = c.dir.join("run");
-    let (code, o) = run(
-        COUPLE,
-        &[
-            "--scene",
-            &c.scene,
-            "--mesh",
-            &c.mesh,
-            "--bed",
-            &c.bed,
-            "-o",
-            run_dir.to_str().unwrap(),
-            "--quiet",
-        ],
-    );
+    let (code, o) = couple(&c, &[]);
     assert_eq!(code, 3, "{o}");
     assert!(o.contains("Courant") && o.contains("CFD step 0"), "{o}");
 }
@@ -436,26 +422,11 @@ fn a_cfd_step_beyond_the_courant_limit_stops_the_run_by_name() {
 fn the_bed_does_not_enter_the_first_step_as_a_mass_sink() {
     // No spin-up: the first recorded CFD step is the first one after the no-snow precursor
     // (alpha_F = 1). The bed was there before the wind, so d(alpha_F)/dt of Eq. (1) must see
-    // no jump from 1 to the bed's 0.45: the first step's Courant number equals the next ones'.
+    // no jump from 1 to the bed's alpha_F (0.53 here): the first step's Courant number equals the next ones'.
     // With the jump the air rushed into the bed (Case 1: cell Courant 34 against 0.6).
     let c = prepare("sink", "spinup_time_s = 0.0");
     let run_dir = c.dir.join("run");
-    let (code, o) = run(
-        COUPLE,
-        &[
-            "--scene",
-            &c.scene,
-            "--mesh",
-            &c.mesh,
-            "--bed",
-            &c.bed,
-            "-o",
-            run_dir.to_str().unwrap(),
-            "--max-cfd-steps",
-            "3",
-            "--quiet",
-        ],
-    );
+    let (code, o) = couple(&c, &["--max-cfd-steps", "3"]);
     assert_eq!(code, 75, "{o}");
     let f = latest_in(&run_dir, "ckpt").unwrap();
     let r = CheckpointReader::open(&f, &[Stage::Couple]).unwrap();
@@ -471,4 +442,22 @@ fn the_bed_does_not_enter_the_first_step_as_a_mass_sink() {
         cfl[1] < 1.1 * cfl[2] && cfl[1] > 0.0,
         "the first step's Courant number jumps: {cfl:?}"
     );
+}
+
+/// The coupled stage on a prepared case into `<dir>/run`, quiet, with extra arguments.
+fn couple(c: &Case, extra: &[&str]) -> (i32, String) {
+    let run_dir = c.dir.join("run");
+    let mut args = vec![
+        "--scene",
+        &c.scene,
+        "--mesh",
+        &c.mesh,
+        "--bed",
+        &c.bed,
+        "-o",
+        run_dir.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    run(COUPLE, &args)
 }

@@ -71,13 +71,21 @@ impl KeMonitor {
 
 /// Total kinetic energy, translational + rotational [J], summed in array order.
 pub fn kinetic_energy(p: &Particles) -> (f64, f64) {
+    kinetic_energy_where(p, |_| true).0
+}
+
+/// Translational and rotational kinetic energy [J] of the particles whose index passes
+/// `keep`, and how many passed.
+pub fn kinetic_energy_where(p: &Particles, keep: impl Fn(usize) -> bool) -> ((f64, f64), usize) {
     let mut kt = 0.0;
     let mut kr = 0.0;
-    for i in 0..p.len() {
+    let mut n = 0;
+    for i in (0..p.len()).filter(|&i| keep(i)) {
+        n += 1;
         let v = p.vel[i];
         let w = p.omega[i];
         kt += 0.5 * p.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         kr += 0.5 * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / p.inv_inertia[i];
     }
-    (kt, kr)
+    ((kt, kr), n)
 }

@@ -182,20 +182,11 @@ fn roof_region(ls: &LoadedScene) -> (f64, f64, f64) {
 /// grains held 97 % of the bed's kinetic energy at 0.37 s while the mean over the roof had fallen
 /// to 2.7e-11 J, so a mean over every grain would not reach the threshold for seconds more.
 pub fn roof_kinetic_energy(p: &crate::dem::Particles, (x0, x1, z_roof): (f64, f64, f64)) -> f64 {
-    let mut ke = 0.0;
-    let mut n = 0usize;
-    for i in 0..p.len() {
+    let ((kt, kr), n) = crate::dem::blowup::kinetic_energy_where(p, |i| {
         let x = p.pos[i];
-        if x[0] < x0 || x[0] > x1 || x[2] <= z_roof {
-            continue;
-        }
-        let v = p.vel[i];
-        let w = p.omega[i];
-        ke += 0.5 * p.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-            + 0.5 * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) / p.inv_inertia[i];
-        n += 1;
-    }
-    ke / n.max(1) as f64
+        x[0] >= x0 && x[0] <= x1 && x[2] > z_roof
+    });
+    (kt + kr) / n.max(1) as f64
 }
 
 /// Remove particles that fell off the lower roof while settling (they would lie on the ground);

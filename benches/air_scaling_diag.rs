@@ -1,48 +1,31 @@
 //! Where the air solver's super-linear cost comes from (issue 8, scaling): per refinement of the
 //! Case 1 mesh, time per transient step and MG-PCG iterations per step, so that a growing
 //! iteration count (the preconditioner losing its grid independence) can be told from a constant
-//! count at a growing cost per cell (cache). Same set-up as `benches/scaling.rs` (cfd points).
+//! count at a growing cost per cell (cache). Same set-up as `benches/scaling.rs` (cfd points): `benches/shared/case1_air.rs`.
 //!
 //! `cargo bench --bench air_scaling_diag -- REFINE...` prints one line per refinement.
 
 use snowdrift::cfd::pressure::{MgSettings, MultigridPcg, PressureSystem};
-use snowdrift::cfd::{atmospheric_solver, AtmosphericInlet, Fluid, Settings};
 use snowdrift::mesh::Grid;
-use snowdrift::scene::Scene;
-use std::path::Path;
 use std::time::Instant;
+
+#[path = "shared/case1_air.rs"]
+mod case1_air;
 
 fn main() {
     let refines: Vec<f64> = std::env::args()
         .skip(1)
         .filter_map(|a| a.parse().ok())
         .collect();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/tsuchiya2002.toml");
-    let ls = Scene::load(&path).expect("the Case 1 scene");
     println!("cells,steps,s_per_cell_step,mg_pcg_iterations_per_step,p_rel_residual_last,poisson_iterations,poisson_s_per_cell_iteration,poisson_s_per_cell_solve");
     for r in refines {
-        let mut scene = ls.scene.clone();
-        scene.mesh.min_cell_m /= r;
-        scene.mesh.max_cell_m /= r;
-        scene.mesh.roof_max_cell_m /= r;
-        let grid = snowdrift::mesh::build_stepped_roof(&scene);
+        let case1_air::RefinedAir {
+            grid,
+            mut solver,
+            mut state,
+            dt_s: dt,
+        } = case1_air::refined_case1_air(r);
         let cells = grid.n_cells();
-        let i = &scene.inlet;
-        let inlet = AtmosphericInlet {
-            v_b: i.reference_speed_m_s,
-            z_b: i.reference_height_m,
-            alpha: i.power_law_exponent,
-            ..Default::default()
-        };
-        let fluid = Fluid {
-            rho: scene.air.density_kg_m3,
-            nu: scene.air.viscosity_pa_s / scene.air.density_kg_m3,
-        };
-        let mut solver =
-            atmospheric_solver(&grid, &inlet, "realizable_ke", fluid, Settings::default()).unwrap();
-        let mut state = solver.initial_state();
-        let dt = 2.25e-4 / r;
-        solver.step(&mut state, dt).unwrap();
         let steps = 10;
         let (mut it, mut res) = (0usize, 0.0);
         let t = Instant::now();

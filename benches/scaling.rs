@@ -7,15 +7,16 @@
 //! resident memory, VmHWM, is that point's) and writes OUT_DIR/scaling.csv, scaling.svg/png and
 //! scaling.md. `-- dem N STEPS` and `-- cfd CELLS STEPS` run one point and print one CSV line.
 
-use snowdrift::cfd::{atmospheric_solver, AtmosphericInlet, Fluid, Settings};
 use snowdrift::dem::contact::ContactModelSpec;
 use snowdrift::dem::settle::boxed_bed;
 use snowdrift::dem::DiameterDistribution;
 use snowdrift::report::{write_line_chart, LineChart, Series, SeriesKind};
-use snowdrift::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
+
+#[path = "shared/case1_air.rs"]
+mod case1_air;
 
 /// Peak and current resident memory of this process, bytes (from /proc/self/status).
 fn memory() -> (f64, f64) {
@@ -77,31 +78,13 @@ fn dem_point(n: usize, steps: u64) -> String {
 
 /// The Case 1 stepped-roof mesh with every cell size divided by `refine`.
 fn cfd_point(refine: f64, steps: u64) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/tsuchiya2002.toml");
-    let ls = Scene::load(&path).expect("the Case 1 scene");
-    let mut scene = ls.scene.clone();
-    scene.mesh.min_cell_m /= refine;
-    scene.mesh.max_cell_m /= refine;
-    scene.mesh.roof_max_cell_m /= refine;
-    let grid = snowdrift::mesh::build_stepped_roof(&scene);
+    let case1_air::RefinedAir {
+        grid,
+        mut solver,
+        mut state,
+        dt_s: dt,
+    } = case1_air::refined_case1_air(refine);
     let cells = grid.n_cells();
-    let i = &scene.inlet;
-    let inlet = AtmosphericInlet {
-        v_b: i.reference_speed_m_s,
-        z_b: i.reference_height_m,
-        alpha: i.power_law_exponent,
-        ..Default::default()
-    };
-    let fluid = Fluid {
-        rho: scene.air.density_kg_m3,
-        nu: scene.air.viscosity_pa_s / scene.air.density_kg_m3,
-    };
-    let mut solver =
-        atmospheric_solver(&grid, &inlet, "realizable_ke", fluid, Settings::default()).unwrap();
-    let mut state = solver.initial_state();
-    // The coupled run's step (50 DEM steps of 4.5e-6 s), scaled with the cells to keep the CFL.
-    let dt = 2.25e-4 / refine;
-    solver.step(&mut state, dt).expect("first step");
     let t = Instant::now();
     for _ in 0..steps {
         solver.step(&mut state, dt).expect("transient step");

@@ -6,6 +6,7 @@
 
 mod common;
 
+use common::fall::{self, D, MU_F, RHO_F, RHO_P};
 use snowdrift::coupling::drag::{DragLaw, Parcel, SchillerNaumann};
 use snowdrift::coupling::{Coupler, CouplingConfig, DragModel, FluidProps, ParticleState};
 use snowdrift::dem::contact::{
@@ -17,82 +18,11 @@ use snowdrift::scene::{Scene, SceneError};
 use std::f64::consts::PI;
 use std::path::Path;
 
-const RHO_F: f64 = 1.225;
-const MU_F: f64 = 1.79e-5;
-const RHO_P: f64 = 30.0;
-const D: f64 = 3.0e-3;
-const G: f64 = 9.81;
-
-/// Eq. (8), written out here so that the check does not reuse the library's code.
-fn cd(re: f64) -> f64 {
-    if re <= 0.5 {
-        24.0 / re
-    } else if re <= 1000.0 {
-        24.0 * (1.0 + 0.15 * re.powf(0.687)) / re
-    } else {
-        0.44
-    }
-}
-
-/// Terminal velocity of the real 3 mm grain: root of m g (1 - rho_F/rho_p) = F_drag(v).
-fn terminal_root_real_grain() -> f64 {
-    let drag = |v: f64| {
-        let re = RHO_F * D * v / MU_F;
-        0.5 * cd(re) * RHO_F * PI * D * D / 4.0 * v * v
-    };
-    let weight = RHO_P * PI * D * D * D / 6.0 * G * (1.0 - RHO_F / RHO_P);
-    let (mut lo, mut hi) = (1e-6, 10.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if drag(mid) > weight {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-/// Fall from rest in still air through the coupling (void fraction, interpolation, forces) with
-/// RK4, for a parcel of l d and mass l^3 m.
-fn integrated_terminal_velocity(l: f64) -> f64 {
-    let grid = Grid::uniform(10, 40, 1.0, 40.0, 0.05);
-    let mut cfg = CouplingConfig {
-        drag: DragModel::from_name("zhao2016").unwrap(),
-        gravity: [0.0, -G],
-        coarse_grain: l,
-        ..Default::default()
-    };
-    cfg.fluid = FluidProps {
-        rho: RHO_F,
-        mu: MU_F,
-    };
-    let mut c = Coupler::new(cfg);
-    let u = vec![0.0; 11 * 40];
-    let w = vec![0.0; 10 * 41];
-    c.update_pressure_gradient(&grid, &vec![0.0; 400]).unwrap();
-    let r = 0.5 * l * D;
-    let m = RHO_P * PI / 6.0 * (l * D).powi(3);
-    let accel = |z: f64, vz: f64| -> f64 {
-        let (x, rad) = ([0.5], [r]);
-        c.update_void_fraction(&grid, &x, &[z], &rad).unwrap();
-        let st = ParticleState {
-            x: &x,
-            z: &[z],
-            radius: &rad,
-            v: [&[0.0], &[0.0], &[vz]],
-        };
-        c.particle_forces(&grid, &u, &w, &st, None).unwrap();
-        c.forces.total(0)[1] / m - G
-    };
-    common::rk4_fall_speed(accel, 38.0, 1.0e-3, 3000)
-}
-
 #[test]
 fn parcel_terminal_velocity_equals_the_real_grains() {
-    let v_root = terminal_root_real_grain();
+    let v_root = fall::terminal_root(D);
     for l in [1.0f64, 1.5, 2.0, 3.0] {
-        let v = integrated_terminal_velocity(l);
+        let v = fall::coupled_fall_speed(l, 0.05);
         println!(
             "terminal velocity, l = {l}: parcel {v:.5} m/s, real grain's root of Eq. (8) {v_root:.5} m/s ({:+.3} %)",
             100.0 * (v / v_root - 1.0)
@@ -101,21 +31,7 @@ fn parcel_terminal_velocity_equals_the_real_grains() {
     }
     // Without the drag scaling a 6 mm parcel falls at a 6 mm grain's speed, far from the root:
     // the test can tell the two apart.
-    let unscaled = {
-        let d = 2.0 * D;
-        let drag = |v: f64| 0.5 * cd(RHO_F * d * v / MU_F) * RHO_F * PI * d * d / 4.0 * v * v;
-        let weight = RHO_P * PI * d.powi(3) / 6.0 * G * (1.0 - RHO_F / RHO_P);
-        let (mut lo, mut hi) = (1e-6, 10.0);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if drag(mid) > weight {
-                hi = mid
-            } else {
-                lo = mid
-            }
-        }
-        0.5 * (lo + hi)
-    };
+    let unscaled = fall::terminal_root(2.0 * D);
     println!("a 6 mm grain (no parcel scaling) would fall at {unscaled:.4} m/s");
     assert!(unscaled / v_root - 1.0 > 0.2);
 }
@@ -206,7 +122,7 @@ fn drag_per_unit_bed_volume_does_not_depend_on_l() {
     let alpha = 1.0 - phi;
     let grains_per_m3 = 1.0 / (4.0e-3f64).powi(3);
     let re = alpha * RHO_F * D * 5.0 / MU_F;
-    let single = 0.5 * cd(re) * RHO_F * PI * D * D / 4.0 * 25.0;
+    let single = 0.5 * fall::cd(re) * RHO_F * PI * D * D / 4.0 * 25.0;
     let expected = grains_per_m3 * single;
     println!("expected n F(d, alpha_F = {alpha:.4}) = {expected:.4} N/m^3");
     for (i, v) in per_volume.iter().enumerate() {

@@ -52,6 +52,43 @@ impl fmt::Display for PlanError {
 
 impl std::error::Error for PlanError {}
 
+impl PlanError {
+    fn whole_file(file: &Path, allowed: String) -> Self {
+        PlanError {
+            file: file.to_path_buf(),
+            key: String::new(),
+            value: String::new(),
+            allowed,
+        }
+    }
+
+    /// The text of a plan file.
+    pub fn read_plan(path: &Path) -> Result<String, PlanError> {
+        std::fs::read_to_string(path)
+            .map_err(|e| Self::whole_file(path, format!("cannot read sweep plan: {e}")))
+    }
+
+    /// Plan text as TOML into `T`; a syntax or schema error gives its line, in the plan's words
+    /// (keys, not fields), and `layout`: what the plan is made of.
+    pub fn parse_plan<T: serde::de::DeserializeOwned>(
+        text: &str,
+        file: &Path,
+        layout: &str,
+    ) -> Result<T, PlanError> {
+        toml::from_str(text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|s| format!("line {}: ", text[..s.start].matches('\n').count() + 1))
+                .unwrap_or_default();
+            let msg = e
+                .message()
+                .replace("unknown field", "unknown key")
+                .replace("missing field", "missing required key");
+            Self::whole_file(file, format!("{line}{msg} ({layout})"))
+        })
+    }
+}
+
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 struct PlanFile {
@@ -120,12 +157,7 @@ fn list(v: &[f64]) -> String {
 impl SweepPlan {
     pub fn load(path: impl AsRef<Path>) -> Result<Self, PlanError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| PlanError {
-            file: path.to_path_buf(),
-            key: String::new(),
-            value: String::new(),
-            allowed: format!("cannot read sweep plan: {e}"),
-        })?;
+        let text = PlanError::read_plan(path)?;
         Self::parse(&text, path)
     }
 
@@ -141,21 +173,7 @@ impl SweepPlan {
             value,
             allowed,
         };
-        let plan: PlanFile = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| format!("line {}: ", text[..s.start].matches('\n').count() + 1))
-                .unwrap_or_default();
-            let msg = e
-                .message()
-                .replace("unknown field", "unknown key")
-                .replace("missing field", "missing required key");
-            err(
-                "",
-                String::new(),
-                format!("{line}{msg} (the plan is one [sweep] table)"),
-            )
-        })?;
+        let plan: PlanFile = PlanError::parse_plan(text, file, "the plan is one [sweep] table")?;
         let s = plan.sweep;
         let grid = |key: &str, v: &[f64], unit: &str| -> Result<(), PlanError> {
             if v.is_empty() {

@@ -2,7 +2,8 @@
 //! point labelled, the Pareto front joined and ringed. The reference run (error 0 by definition)
 //! sits on the bottom edge as a triangle, with any point whose profile equals it.
 
-use crate::report::{font, ReportError, Written};
+use crate::report::line_chart::SERIES_COLOURS;
+use crate::report::{font, write_svg_and_png, Picture, ReportError, Written};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -18,17 +19,6 @@ pub struct ChartPoint {
     pub on_front: bool,
     pub reference: bool,
 }
-
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
-    RGBColor(230, 159, 0),
-    RGBColor(0, 0, 0),
-    RGBColor(120, 120, 120),
-];
 
 /// Write `stem.svg` and `stem.png`.
 /// `noise`: the run-to-run L2 error of the measure, drawn as a dashed line when given.
@@ -53,35 +43,28 @@ pub fn write_pareto_chart(
             message: "no point with a finite wall time and a positive error".into(),
         });
     }
-    font::ensure_registered();
-    if let Some(d) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(d).map_err(|e| ReportError::Draw {
-            path: d.display().to_string(),
-            message: e.to_string(),
-        })?;
-    }
-    let out = Written {
-        svg: stem.with_extension("svg"),
-        png: stem.with_extension("png"),
+    let picture = ParetoPicture {
+        pts: &usable,
+        title,
+        x_label,
+        noise,
     };
-    let size = (1000, 680);
-    {
-        let root = SVGBackend::new(&out.svg, size).into_drawing_area();
-        draw(&root, &usable, title, x_label, noise).map_err(|e| draw_err(&out.svg, e))?;
-        root.present().map_err(|e| draw_err(&out.svg, e))?;
-    }
-    {
-        let root = BitMapBackend::new(&out.png, size).into_drawing_area();
-        draw(&root, &usable, title, x_label, noise).map_err(|e| draw_err(&out.png, e))?;
-        root.present().map_err(|e| draw_err(&out.png, e))?;
-    }
-    Ok(out)
+    write_svg_and_png(&picture, (1000, 680), stem)
 }
 
-fn draw_err<E: std::fmt::Debug>(path: &Path, e: E) -> ReportError {
-    ReportError::Draw {
-        path: path.display().to_string(),
-        message: format!("{e:?}"),
+struct ParetoPicture<'a> {
+    pts: &'a [&'a ChartPoint],
+    title: &'a str,
+    x_label: &'a str,
+    noise: Option<f64>,
+}
+
+impl Picture for ParetoPicture<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        draw(root, self.pts, self.title, self.x_label, self.noise)
     }
 }
 
@@ -161,7 +144,7 @@ fn draw<DB: DrawingBackend>(
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], red.stroke_width(2)));
     }
     for (k, knob) in knobs.iter().enumerate() {
-        let c = COLOURS[k % COLOURS.len()];
+        let c = SERIES_COLOURS[k % SERIES_COLOURS.len()];
         let these: Vec<(f64, f64)> = pts
             .iter()
             .filter(|p| !p.reference && p.knob == *knob)

@@ -96,12 +96,7 @@ fn set_key(doc: &mut toml::Table, dotted: &str, v: &toml::Value) -> Result<(), S
 impl ParetoPlan {
     pub fn load(path: impl AsRef<Path>) -> Result<Self, PlanError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| PlanError {
-            file: path.to_path_buf(),
-            key: String::new(),
-            value: String::new(),
-            allowed: format!("cannot read sweep plan: {e}"),
-        })?;
+        let text = PlanError::read_plan(path)?;
         Self::parse(&text, path)
     }
 
@@ -113,20 +108,11 @@ impl ParetoPlan {
             value,
             allowed,
         };
-        let plan: PlanFile = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| format!("line {}: ", text[..s.start].matches('\n').count() + 1))
-                .unwrap_or_default();
-            err(
-                "",
-                String::new(),
-                format!(
-                    "{line}{} (the plan is a [sweep] table, a [base] table and [[point]] tables)",
-                    e.message()
-                ),
-            )
-        })?;
+        let plan: PlanFile = PlanError::parse_plan(
+            text,
+            file,
+            "the plan is a [sweep] table, a [base] table and [[point]] tables",
+        )?;
         let mut seen = std::collections::BTreeSet::new();
         for p in &plan.point {
             let ok = !p.id.is_empty()

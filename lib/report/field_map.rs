@@ -2,7 +2,7 @@
 //! solid cells drawn grey and a colour bar — the form of the paper's Fig. 13 (u/U0 contours).
 
 use super::colour::Bands;
-use super::{chart_paths, draw_err, font, ReportError, Written};
+use super::{font, write_svg_and_png, Picture, ReportError, Written};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -153,19 +153,13 @@ pub fn write_field_map(map: &FieldMap, stem: &Path) -> Result<Written, ReportErr
             patches.push(p);
         }
     }
-    font::ensure_registered();
-    let out = chart_paths(stem)?;
-    {
-        let root = SVGBackend::new(&out.svg, map.size).into_drawing_area();
-        draw(&root, map, view, &bands, &patches).map_err(draw_err(&out.svg))?;
-        root.present().map_err(draw_err(&out.svg))?;
-    }
-    {
-        let root = BitMapBackend::new(&out.png, map.size).into_drawing_area();
-        draw(&root, map, view, &bands, &patches).map_err(draw_err(&out.png))?;
-        root.present().map_err(draw_err(&out.png))?;
-    }
-    Ok(out)
+    let picture = MapPicture {
+        map,
+        view,
+        bands: &bands,
+        patches: &patches,
+    };
+    write_svg_and_png(&picture, map.size, stem)
 }
 
 fn validate(map: &FieldMap) -> Result<(usize, usize), ReportError> {
@@ -259,4 +253,20 @@ pub(crate) fn draw_colour_bar<DB: DrawingBackend>(
         )
     }))?;
     Ok(())
+}
+
+struct MapPicture<'a> {
+    map: &'a FieldMap<'a>,
+    view: ((f64, f64), (f64, f64)),
+    bands: &'a Bands,
+    patches: &'a [Patch],
+}
+
+impl Picture for MapPicture<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        draw(root, self.map, self.view, self.bands, self.patches)
+    }
 }

@@ -1,6 +1,6 @@
 //! Line/scatter chart with several series, axis labels, a legend and optional marked points.
 
-use super::{chart_paths, draw_err, font, padded_range, ReportError, Written};
+use super::{font, padded_range, write_svg_and_png, Picture, ReportError, Written};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -131,19 +131,7 @@ pub fn series_colour_hex(i: usize) -> String {
 /// `Points` series is one `<circle>` per point plus one legend circle. Marks are red rings.
 pub fn write_line_chart(chart: &LineChart, stem: &Path) -> Result<Written, ReportError> {
     validate(chart)?;
-    font::ensure_registered();
-    let out = chart_paths(stem)?;
-    {
-        let root = SVGBackend::new(&out.svg, chart.size).into_drawing_area();
-        draw(&root, chart).map_err(draw_err(&out.svg))?;
-        root.present().map_err(draw_err(&out.svg))?;
-    }
-    {
-        let root = BitMapBackend::new(&out.png, chart.size).into_drawing_area();
-        draw(&root, chart).map_err(draw_err(&out.png))?;
-        root.present().map_err(draw_err(&out.png))?;
-    }
-    Ok(out)
+    write_svg_and_png(chart, chart.size, stem)
 }
 
 fn validate(chart: &LineChart) -> Result<(), ReportError> {
@@ -286,4 +274,13 @@ fn draw<DB: DrawingBackend>(
             .draw()?;
     }
     Ok(())
+}
+
+impl Picture for LineChart {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        draw(root, self)
+    }
 }

@@ -19,6 +19,10 @@ pub use line_chart::{
 pub use progress::Progress;
 pub use strip::{write_strip, StripPlot};
 
+use plotters::coord::Shift;
+use plotters::prelude::{
+    BitMapBackend, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoDrawingArea, SVGBackend,
+};
 use std::path::{Path, PathBuf};
 
 /// A chart could not be drawn or written; the message names the file and the cause.
@@ -37,8 +41,36 @@ pub struct Written {
     pub png: PathBuf,
 }
 
-/// `stem.svg` and `stem.png`, creating the parent folder.
-pub(crate) fn chart_paths(stem: &Path) -> Result<Written, ReportError> {
+/// A drawing on any plotters backend, so that one drawing makes both files.
+pub(crate) trait Picture {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
+}
+
+/// Draw `picture` into `stem.svg` and `stem.png` (`size` in pixels), creating the parent folder.
+pub(crate) fn write_svg_and_png(
+    picture: &impl Picture,
+    size: (u32, u32),
+    stem: &Path,
+) -> Result<Written, ReportError> {
+    font::ensure_registered();
+    let out = chart_paths(stem)?;
+    {
+        let root = SVGBackend::new(&out.svg, size).into_drawing_area();
+        picture.draw(&root).map_err(draw_err(&out.svg))?;
+        root.present().map_err(draw_err(&out.svg))?;
+    }
+    {
+        let root = BitMapBackend::new(&out.png, size).into_drawing_area();
+        picture.draw(&root).map_err(draw_err(&out.png))?;
+        root.present().map_err(draw_err(&out.png))?;
+    }
+    Ok(out)
+}
+
+fn chart_paths(stem: &Path) -> Result<Written, ReportError> {
     if let Some(parent) = stem.parent() {
         if !parent.as_os_str().is_empty() {
             std::fs::create_dir_all(parent).map_err(|e| ReportError::Draw {
@@ -53,7 +85,7 @@ pub(crate) fn chart_paths(stem: &Path) -> Result<Written, ReportError> {
     })
 }
 
-pub(crate) fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> ReportError + '_ {
+fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> ReportError + '_ {
     move |e| ReportError::Draw {
         path: path.display().to_string(),
         message: format!("{e:?}"),

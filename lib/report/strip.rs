@@ -3,7 +3,7 @@
 
 use super::colour::Bands;
 use super::field_map::draw_colour_bar;
-use super::{chart_paths, draw_err, font, ReportError, Written};
+use super::{font, write_svg_and_png, Picture, ReportError, Written};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -72,19 +72,12 @@ pub fn write_strip(plot: &StripPlot, stem: &Path) -> Result<Written, ReportError
         hi: plot.range.1,
         levels: plot.levels.max(2),
     };
-    font::ensure_registered();
-    let out = chart_paths(stem)?;
-    {
-        let root = SVGBackend::new(&out.svg, plot.size).into_drawing_area();
-        draw(&root, plot, &t_edges, &bands).map_err(draw_err(&out.svg))?;
-        root.present().map_err(draw_err(&out.svg))?;
-    }
-    {
-        let root = BitMapBackend::new(&out.png, plot.size).into_drawing_area();
-        draw(&root, plot, &t_edges, &bands).map_err(draw_err(&out.png))?;
-        root.present().map_err(draw_err(&out.png))?;
-    }
-    Ok(out)
+    let picture = StripPicture {
+        plot,
+        t_edges: &t_edges,
+        bands: &bands,
+    };
+    write_svg_and_png(&picture, plot.size, stem)
 }
 
 fn draw<DB: DrawingBackend>(
@@ -130,4 +123,19 @@ fn draw<DB: DrawingBackend>(
         })
     }))?;
     draw_colour_bar(&bar, bands, &plot.bar_label)
+}
+
+struct StripPicture<'a> {
+    plot: &'a StripPlot<'a>,
+    t_edges: &'a [f64],
+    bands: &'a Bands,
+}
+
+impl Picture for StripPicture<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        draw(root, self.plot, self.t_edges, self.bands)
+    }
 }

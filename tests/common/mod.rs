@@ -3,6 +3,8 @@
 //! do not move when the production mesh generator changes).
 #![allow(dead_code)]
 
+pub mod fall;
+
 use snowdrift::mesh::Grid;
 
 /// `n` cells over [a, b], geometric, first cell `h0` at a (or at b if `from_end`).

@@ -22,6 +22,27 @@ impl Convection {
         }
     }
 
+    /// The correction on the face at `xf` between adjacent nodes `c` (upwind) and `d` of a line
+    /// of `n` nodes, with `at(m)` node m's (value, position); the far-upwind node is the next one
+    /// beyond `c` away from `d`, when the line has it.
+    #[inline]
+    pub fn correction_on_line(
+        self,
+        c: usize,
+        d: usize,
+        n: usize,
+        xf: f64,
+        at: impl Fn(usize) -> (f64, f64),
+    ) -> f64 {
+        let far = if d > c {
+            c.checked_sub(1)
+        } else {
+            (c + 1 < n).then_some(c + 1)
+        };
+        let ((phi_c, xc), (phi_d, xd)) = (at(c), at(d));
+        self.correction(far.map(&at), phi_c, xc, phi_d, xd, xf)
+    }
+
     /// phi_f(TVD) - phi_C for the face at `xf` between the upwind node C (`xc`) and the downwind
     /// node D (`xd`), with the far-upwind node U (`up`, if it exists). On a non-uniform grid
     /// r is the ratio of the upwind to the downwind gradient and psi scales the linear

@@ -57,52 +57,19 @@ impl CfdSolver {
                 let f_w = 0.5 * (fu[r - 1] + fu[r]);
                 let aw = nu[cl] * dzk / g.dx(l) + f_w.max(0.0);
                 // Deferred correction, west face.
-                b += f_w
-                    * if f_w > 0.0 {
-                        conv.correction(
-                            (i >= 2).then(|| (s.u[r - 2], g.xf[i - 2])),
-                            s.u[r - 1],
-                            g.xf[i - 1],
-                            s.u[r],
-                            g.xf[i],
-                            xl,
-                        )
-                    } else {
-                        conv.correction(
-                            (i < nx).then(|| (s.u[r + 1], g.xf[i + 1])),
-                            s.u[r],
-                            g.xf[i],
-                            s.u[r - 1],
-                            g.xf[i - 1],
-                            xl,
-                        )
-                    };
+                // The u row through this node: u faces 0..=nx.
+                let row = r - i;
+                let u_row = |m: usize| (s.u[row + m], g.xf[m]);
+                let (up, down) = if f_w > 0.0 { (i - 1, i) } else { (i, i - 1) };
+                b += f_w * conv.correction_on_line(up, down, nx + 1, xl, u_row);
                 // East face at xc(i) (none at the outlet: zero gradient).
                 let mut ae = 0.0;
                 if !outlet {
                     let cr = g.idx(i, k);
                     let f_e = 0.5 * (fu[r] + fu[r + 1]);
                     ae = nu[cr] * dzk / g.dx(i) + (-f_e).max(0.0);
-                    b -= f_e
-                        * if f_e > 0.0 {
-                            conv.correction(
-                                Some((s.u[r - 1], g.xf[i - 1])),
-                                s.u[r],
-                                g.xf[i],
-                                s.u[r + 1],
-                                g.xf[i + 1],
-                                xr,
-                            )
-                        } else {
-                            conv.correction(
-                                (i + 2 <= nx).then(|| (s.u[r + 2], g.xf[i + 2])),
-                                s.u[r + 1],
-                                g.xf[i + 1],
-                                s.u[r],
-                                g.xf[i],
-                                xr,
-                            )
-                        };
+                    let (up, down) = if f_e > 0.0 { (i, i + 1) } else { (i + 1, i) };
+                    b -= f_e * conv.correction_on_line(up, down, nx + 1, xr, u_row);
                     // Transpose stress d/dx(nu_t du/dx), explicit.
                     b += dzk
                         * (s.nu_t[cr] * (s.u[r + 1] - s.u[r]) / g.dx(i)
@@ -166,40 +133,16 @@ impl CfdSolver {
                     }
                     let dzc = (g.zc(kn) - g.zc(k)).abs();
                     let diff = nsum / ncount * lf / dzc;
-                    let rn = self.iu(i, kn);
                     // Convection through this face; flux > 0 is +z.
-                    let (zc_, zn_) = (g.zc(k), g.zc(kn));
                     let zface = if north { g.zf[k + 1] } else { g.zf[k] };
-                    let corr = if (flux > 0.0) == north {
-                        // Upwind node is this u, downwind the neighbour.
-                        let far = if north {
-                            k.checked_sub(1)
-                        } else {
-                            (k + 1 < nz).then(|| k + 1)
-                        };
-                        conv.correction(
-                            far.map(|kf| (s.u[self.iu(i, kf)], g.zc(kf))),
-                            s.u[r],
-                            zc_,
-                            s.u[rn],
-                            zn_,
-                            zface,
-                        )
+                    // Upwind is this u when the flux leaves toward the neighbour.
+                    let (up, down) = if (flux > 0.0) == north {
+                        (k, kn)
                     } else {
-                        let far = if north {
-                            (kn + 1 < nz).then(|| kn + 1)
-                        } else {
-                            kn.checked_sub(1)
-                        };
-                        conv.correction(
-                            far.map(|kf| (s.u[self.iu(i, kf)], g.zc(kf))),
-                            s.u[rn],
-                            zn_,
-                            s.u[r],
-                            zc_,
-                            zface,
-                        )
+                        (kn, k)
                     };
+                    let u_column = |m: usize| (s.u[self.iu(i, m)], g.zc(m));
+                    let corr = conv.correction_on_line(up, down, nz, zface, u_column);
                     if north {
                         an = diff + (-flux).max(0.0);
                         b -= flux * corr;
@@ -263,49 +206,16 @@ impl CfdSolver {
                              // South face at zc(bl).
                 let f_s = 0.5 * (fw[r - sr] + fw[r]);
                 let as_ = nu[cb] * dxi / g.dz(bl) + f_s.max(0.0);
-                b += f_s
-                    * if f_s > 0.0 {
-                        conv.correction(
-                            (k >= 2).then(|| (s.w[r - 2 * sr], g.zf[k - 2])),
-                            s.w[r - sr],
-                            g.zf[k - 1],
-                            s.w[r],
-                            g.zf[k],
-                            zb,
-                        )
-                    } else {
-                        conv.correction(
-                            Some((s.w[r + sr], g.zf[k + 1])),
-                            s.w[r],
-                            g.zf[k],
-                            s.w[r - sr],
-                            g.zf[k - 1],
-                            zb,
-                        )
-                    };
+                // The w column through this node: w faces 0..=nz.
+                let column = r - k * sr;
+                let w_column = |m: usize| (s.w[column + m * sr], g.zf[m]);
+                let (up, down) = if f_s > 0.0 { (k - 1, k) } else { (k, k - 1) };
+                b += f_s * conv.correction_on_line(up, down, nz + 1, zb, w_column);
                 // North face at zc(k).
                 let f_n = 0.5 * (fw[r] + fw[r + sr]);
                 let an = nu[ct] * dxi / g.dz(k) + (-f_n).max(0.0);
-                b -= f_n
-                    * if f_n > 0.0 {
-                        conv.correction(
-                            Some((s.w[r - sr], g.zf[k - 1])),
-                            s.w[r],
-                            g.zf[k],
-                            s.w[r + sr],
-                            g.zf[k + 1],
-                            zt,
-                        )
-                    } else {
-                        conv.correction(
-                            (k + 2 <= nz).then(|| (s.w[r + 2 * sr], g.zf[k + 2])),
-                            s.w[r + sr],
-                            g.zf[k + 1],
-                            s.w[r],
-                            g.zf[k],
-                            zt,
-                        )
-                    };
+                let (up, down) = if f_n > 0.0 { (k, k + 1) } else { (k + 1, k) };
+                b -= f_n * conv.correction_on_line(up, down, nz + 1, zt, w_column);
                 // Transpose stress d/dz(nu_t dw/dz), explicit.
                 b += dxi
                     * (s.nu_t[ct] * (s.w[r + sr] - s.w[r]) / g.dz(k)
@@ -362,38 +272,14 @@ impl CfdSolver {
                     }
                     let dxc = (g.xc(inb) - g.xc(i)).abs();
                     let diff = nsum / ncount * lf / dxc;
-                    let rn = self.iw(inb, k);
-                    let (xc_, xn_) = (g.xc(i), g.xc(inb));
                     let xface = g.xf[fface];
-                    let corr = if (flux > 0.0) == east {
-                        let far = if east {
-                            i.checked_sub(1)
-                        } else {
-                            (i + 1 < nx).then(|| i + 1)
-                        };
-                        conv.correction(
-                            far.map(|f| (s.w[self.iw(f, k)], g.xc(f))),
-                            s.w[r],
-                            xc_,
-                            s.w[rn],
-                            xn_,
-                            xface,
-                        )
+                    let (up, down) = if (flux > 0.0) == east {
+                        (i, inb)
                     } else {
-                        let far = if east {
-                            (inb + 1 < nx).then(|| inb + 1)
-                        } else {
-                            inb.checked_sub(1)
-                        };
-                        conv.correction(
-                            far.map(|f| (s.w[self.iw(f, k)], g.xc(f))),
-                            s.w[rn],
-                            xn_,
-                            s.w[r],
-                            xc_,
-                            xface,
-                        )
+                        (inb, i)
                     };
+                    let w_row = |m: usize| (s.w[self.iw(m, k)], g.xc(m));
+                    let corr = conv.correction_on_line(up, down, nx, xface, w_row);
                     if east {
                         ae = diff + (-flux).max(0.0);
                         b -= flux * corr;

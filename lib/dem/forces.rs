@@ -98,46 +98,20 @@ struct GatherChunk<'c> {
 }
 
 impl<L: ContactLaw> Kernel<'_, L> {
-    /// Pass 1 over particles `base..base + fc.len()`: the pairs they own; their partial sums
-    /// into `fc`, `tc`.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(never)]
-    fn owner_chunk(
-        &self,
-        base: usize,
-        fc: &mut [V3],
-        tc: &mut [V3],
-        vel: &[V3],
-        omega: &[V3],
-        own: &[u32],
-        pb: &[u32],
-        slots: PairSlots,
-    ) -> OverlapPeak {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { self.owner_chunk_avx2(base, fc, tc, vel, omega, own, pb, slots) };
-        }
-        self.owner_chunk_impl(base, fc, tc, vel, omega, own, pb, slots)
-    }
-
-    /// `owner_chunk` compiled with AVX2 (three-operand instructions: fewer register copies).
-    /// No FMA: the results are those of the baseline build bit for bit.
-    #[cfg(target_arch = "x86_64")]
-    #[allow(clippy::too_many_arguments)]
-    #[target_feature(enable = "avx2")]
-    unsafe fn owner_chunk_avx2(
-        &self,
-        base: usize,
-        fc: &mut [V3],
-        tc: &mut [V3],
-        vel: &[V3],
-        omega: &[V3],
-        own: &[u32],
-        pb: &[u32],
-        slots: PairSlots,
-    ) -> OverlapPeak {
-        self.owner_chunk_impl(base, fc, tc, vel, omega, own, pb, slots)
+    avx2_dispatch! {
+        /// Pass 1 over particles `base..base + fc.len()`: the pairs they own; their partial sums
+        /// into `fc`, `tc`.
+        fn owner_chunk / owner_chunk_avx2 => owner_chunk_impl(
+            &self,
+            base: usize,
+            fc: &mut [V3],
+            tc: &mut [V3],
+            vel: &[V3],
+            omega: &[V3],
+            own: &[u32],
+            pb: &[u32],
+            slots: PairSlots,
+        ) -> OverlapPeak;
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -244,35 +218,16 @@ impl<L: ContactLaw> Kernel<'_, L> {
         peak
     }
 
-    /// Pass 2 over one chunk: reactions of the pairs where the particle is b (owner-id order),
-    /// walls (index order), closing half kick.
-    #[inline(never)]
-    fn gather_chunk(
-        &self,
-        ch: GatherChunk<'_>,
-        nl: &NeighbourList,
-        nw: usize,
-        kick: Option<FusedKick>,
-    ) -> (OverlapPeak, KickSummary) {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { self.gather_chunk_avx2(ch, nl, nw, kick) };
-        }
-        self.gather_chunk_impl(ch, nl, nw, kick)
-    }
-
-    /// `gather_chunk` compiled with AVX2, no FMA (bit-identical results).
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn gather_chunk_avx2(
-        &self,
-        ch: GatherChunk<'_>,
-        nl: &NeighbourList,
-        nw: usize,
-        kick: Option<FusedKick>,
-    ) -> (OverlapPeak, KickSummary) {
-        self.gather_chunk_impl(ch, nl, nw, kick)
+    avx2_dispatch! {
+        /// Pass 2 over one chunk: reactions of the pairs where the particle is b (owner-id
+        /// order), walls (index order), closing half kick.
+        fn gather_chunk / gather_chunk_avx2 => gather_chunk_impl(
+            &self,
+            ch: GatherChunk<'_>,
+            nl: &NeighbourList,
+            nw: usize,
+            kick: Option<FusedKick>,
+        ) -> (OverlapPeak, KickSummary);
     }
 
     #[inline(always)]

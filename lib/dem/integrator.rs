@@ -42,49 +42,21 @@ struct KickParams {
 }
 
 impl KickParams {
-    /// Opening half kick and drift of one chunk, with its monitors (`ref_pos` empty: no list
-    /// yet, the displacement is infinite).
-    #[allow(clippy::too_many_arguments)]
-    #[inline(never)]
-    fn kick_drift_chunk(
-        &self,
-        x: &mut [V3],
-        v: &mut [V3],
-        w: &mut [V3],
-        mass: &[f64],
-        inv_inertia: &[f64],
-        force: &[V3],
-        torque: &[V3],
-        f_ext: &[V3],
-        ref_pos: &[V3],
-    ) -> KickSummary {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe {
-                self.kick_drift_avx2(x, v, w, mass, inv_inertia, force, torque, f_ext, ref_pos)
-            };
-        }
-        self.kick_drift_impl(x, v, w, mass, inv_inertia, force, torque, f_ext, ref_pos)
-    }
-
-    /// `kick_drift_chunk` compiled with AVX2, no FMA (bit-identical results).
-    #[cfg(target_arch = "x86_64")]
-    #[allow(clippy::too_many_arguments)]
-    #[target_feature(enable = "avx2")]
-    unsafe fn kick_drift_avx2(
-        &self,
-        x: &mut [V3],
-        v: &mut [V3],
-        w: &mut [V3],
-        mass: &[f64],
-        inv_inertia: &[f64],
-        force: &[V3],
-        torque: &[V3],
-        f_ext: &[V3],
-        ref_pos: &[V3],
-    ) -> KickSummary {
-        self.kick_drift_impl(x, v, w, mass, inv_inertia, force, torque, f_ext, ref_pos)
+    avx2_dispatch! {
+        /// Opening half kick and drift of one chunk, with its monitors (`ref_pos` empty: no list
+        /// yet, the displacement is infinite).
+        fn kick_drift_chunk / kick_drift_avx2 => kick_drift_impl(
+            &self,
+            x: &mut [V3],
+            v: &mut [V3],
+            w: &mut [V3],
+            mass: &[f64],
+            inv_inertia: &[f64],
+            force: &[V3],
+            torque: &[V3],
+            f_ext: &[V3],
+            ref_pos: &[V3],
+        ) -> KickSummary;
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -43,6 +43,8 @@
 // `!(x > 0.0)` checks are deliberate: they reject NaN as well.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+#[macro_use]
+mod avx2;
 pub mod blowup;
 pub mod coarse_grain;
 pub mod contact;

@@ -52,26 +52,49 @@ fn run(bin: &str, args: &[&str]) -> (i32, String) {
     )
 }
 
-fn setup(name: &str) -> (PathBuf, String, String) {
-    let d = tmpdir(name);
-    let scene = tiny_scene(&d);
-    let mesh = d.join("mesh.h5");
-    let (c, o) = run(
-        MESH,
-        &[
+/// A tiny scene and its mesh in a fresh folder, for settle runs.
+struct Case {
+    dir: PathBuf,
+    scene: String,
+    mesh: String,
+}
+
+impl Case {
+    fn new(name: &str) -> Self {
+        let dir = tmpdir(name);
+        let scene = tiny_scene(&dir);
+        let mesh = dir.join("mesh.h5");
+        let (c, o) = run(
+            MESH,
+            &[
+                "--scene",
+                scene.to_str().unwrap(),
+                "-o",
+                mesh.to_str().unwrap(),
+                "--quiet",
+            ],
+        );
+        assert_eq!(c, 0, "{o}");
+        Case {
+            dir,
+            scene: scene.to_str().unwrap().to_string(),
+            mesh: mesh.to_str().unwrap().to_string(),
+        }
+    }
+
+    /// snowdrift-settle on this scene and mesh into `out`, with `extra` arguments.
+    fn settle(&self, out: &Path, extra: &[&str]) -> (i32, String) {
+        let mut args = vec![
             "--scene",
-            scene.to_str().unwrap(),
+            &self.scene,
+            "--mesh",
+            &self.mesh,
             "-o",
-            mesh.to_str().unwrap(),
-            "--quiet",
-        ],
-    );
-    assert_eq!(c, 0, "{o}");
-    (
-        d,
-        scene.to_str().unwrap().to_string(),
-        mesh.to_str().unwrap().to_string(),
-    )
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run(SETTLE, &args)
+    }
 }
 
 fn particles_bits(path: &Path) -> Vec<u64> {
@@ -93,54 +116,18 @@ fn latest(dir: &Path) -> PathBuf {
 
 #[test]
 fn resume_equals_uninterrupted_and_threads_do_not_matter() {
-    let (d, scene, mesh) = setup("resume");
+    let case = Case::new("resume");
     // Uninterrupted: 3000 steps on 2 threads.
-    let a = d.join("a/bed.h5");
-    let (c, o) = run(
-        SETTLE,
-        &[
-            "--scene",
-            &scene,
-            "--mesh",
-            &mesh,
-            "-o",
-            a.to_str().unwrap(),
-            "--max-steps",
-            "3000",
-            "--threads",
-            "2",
-            "--quiet",
-        ],
-    );
+    let a = case.dir.join("a/bed.h5");
+    let (c, o) = case.settle(&a, &["--max-steps", "3000", "--threads", "2", "--quiet"]);
     assert_eq!(c, 75, "budget stop exits 75: {o}");
     // Interrupted at 1500 on 1 thread, resumed on 2 threads.
-    let b = d.join("b/bed.h5");
-    let (c, o) = run(
-        SETTLE,
-        &[
-            "--scene",
-            &scene,
-            "--mesh",
-            &mesh,
-            "-o",
-            b.to_str().unwrap(),
-            "--max-steps",
-            "1500",
-            "--threads",
-            "1",
-            "--quiet",
-        ],
-    );
+    let b = case.dir.join("b/bed.h5");
+    let (c, o) = case.settle(&b, &["--max-steps", "1500", "--threads", "1", "--quiet"]);
     assert_eq!(c, 75, "{o}");
-    let (c, o) = run(
-        SETTLE,
+    let (c, o) = case.settle(
+        &b,
         &[
-            "--scene",
-            &scene,
-            "--mesh",
-            &mesh,
-            "-o",
-            b.to_str().unwrap(),
             "--max-steps",
             "1500",
             "--threads",
@@ -151,8 +138,8 @@ fn resume_equals_uninterrupted_and_threads_do_not_matter() {
         ],
     );
     assert_eq!(c, 75, "{o}");
-    let fa = latest(&d.join("a/bed-restart"));
-    let fb = latest(&d.join("b/bed-restart"));
+    let fa = latest(&case.dir.join("a/bed-restart"));
+    let fb = latest(&case.dir.join("b/bed-restart"));
     assert_eq!(fa.file_name(), fb.file_name(), "both stopped at step 3000");
     let (ba, bb) = (particles_bits(&fa), particles_bits(&fb));
     assert!(ba.len() > 1000);
@@ -164,22 +151,9 @@ fn resume_equals_uninterrupted_and_threads_do_not_matter() {
 
 #[test]
 fn step_above_the_stability_limit_is_refused() {
-    let (d, scene, mesh) = setup("refuse");
-    let bed = d.join("bed.h5");
-    let (c, o) = run(
-        SETTLE,
-        &[
-            "--scene",
-            &scene,
-            "--mesh",
-            &mesh,
-            "-o",
-            bed.to_str().unwrap(),
-            "--dt-fraction",
-            "0.3",
-            "--quiet",
-        ],
-    );
+    let case = Case::new("refuse");
+    let bed = case.dir.join("bed.h5");
+    let (c, o) = case.settle(&bed, &["--dt-fraction", "0.3", "--quiet"]);
     assert_eq!(c, 2, "{o}");
     assert!(
         o.contains("dt_fraction 0.3")
@@ -192,22 +166,11 @@ fn step_above_the_stability_limit_is_refused() {
 
 #[test]
 fn blow_up_is_detected_and_named() {
-    let (d, scene, mesh) = setup("blowup");
-    let bed = d.join("bed.h5");
-    let (c, o) = run(
-        SETTLE,
-        &[
-            "--scene",
-            &scene,
-            "--mesh",
-            &mesh,
-            "-o",
-            bed.to_str().unwrap(),
-            "--dt-fraction",
-            "1.5",
-            "--allow-unstable",
-            "--quiet",
-        ],
+    let case = Case::new("blowup");
+    let bed = case.dir.join("bed.h5");
+    let (c, o) = case.settle(
+        &bed,
+        &["--dt-fraction", "1.5", "--allow-unstable", "--quiet"],
     );
     assert_eq!(c, 3, "numerical failure exits 3: {o}");
     assert!(o.contains("step"), "names the step: {o}");
@@ -220,19 +183,9 @@ fn blow_up_is_detected_and_named() {
 
 #[test]
 fn small_bed_settles_to_h0() {
-    let (d, scene, mesh) = setup("settle");
-    let bed = d.join("bed.h5");
-    let (c, o) = run(
-        SETTLE,
-        &[
-            "--scene",
-            &scene,
-            "--mesh",
-            &mesh,
-            "-o",
-            bed.to_str().unwrap(),
-        ],
-    );
+    let case = Case::new("settle");
+    let bed = case.dir.join("bed.h5");
+    let (c, o) = case.settle(&bed, &[]);
     assert_eq!(c, 0, "{o}");
     let r = CheckpointReader::open(&bed, &[Stage::Settle]).unwrap();
     let g = r.group("bed").unwrap();

@@ -525,3 +525,27 @@ fn wall_impact_peak_overlap_matches_hertz() {
         assert!((formula / want - 1.0).abs() < 0.01, "{formula} vs {want}");
     }
 }
+
+#[test]
+fn coupled_overlap_limit_is_the_hertz_impact_at_the_reference_wind() {
+    // The figures stages::dem_setup::coupled_blowup_limits documents for Zhao et al.'s snow:
+    // the Hertz wall-impact overlap reaches the default 0.1 near 2.9 m/s, and at v_b = 24 m/s
+    // the coupled limit is 1.2 x 0.55 = 0.66.
+    let snow = Material::snow_zhao2016();
+    let at_2_9 = snowdrift::stages::dem_setup::wall_impact_overlap_ratio(&snow, 2.9);
+    let ls = snowdrift::scene::Scene::load(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/quick.toml"),
+    )
+    .unwrap();
+    let v_b = ls.scene.inlet.reference_speed_m_s;
+    let limit =
+        snowdrift::stages::dem_setup::coupled_blowup_limits(&ls.scene, &snow).max_overlap_ratio;
+    let hertz = snowdrift::stages::dem_setup::wall_impact_overlap_ratio(&snow, v_b);
+    println!("overlap/R at 2.9 m/s {at_2_9:.4}; at v_b = {v_b} m/s {hertz:.4}, limit {limit:.4}");
+    assert!((at_2_9 - 0.1).abs() < 0.003, "{at_2_9}");
+    assert_eq!(v_b, 24.0);
+    assert!(
+        (limit - 1.2 * hertz).abs() < 1e-12 && (limit - 0.66).abs() < 0.01,
+        "{limit}"
+    );
+}

@@ -369,9 +369,12 @@ impl CoupledRun {
     ) -> Result<Self, StageError> {
         let table = dem_setup::material_table(&ls.scene)?;
         let dt = dem_setup::time_step(ls, &table, opt.dt_fraction, opt.allow_unstable)?;
-        let particle = table.materials[PARTICLE_MATERIAL as usize].clone();
+        let blowup = dem_setup::coupled_blowup_limits(
+            &ls.scene,
+            &table.materials[PARTICLE_MATERIAL as usize],
+        );
         let mut world = dem_setup::empty_world(ls, grid, table, &dt)?;
-        world.config.blowup = dem_setup::coupled_blowup_limits(&ls.scene, &particle);
+        world.config.blowup = blowup;
         let r = CheckpointReader::open(bed, &[Stage::Settle])?;
         r.require_scene(ls)?;
         let st = restore_dem(&r)?;
@@ -445,9 +448,12 @@ impl CoupledRun {
                 dt.dt_s
             )));
         }
-        let particle = table.materials[PARTICLE_MATERIAL as usize].clone();
+        let blowup = dem_setup::coupled_blowup_limits(
+            &ls.scene,
+            &table.materials[PARTICLE_MATERIAL as usize],
+        );
         let mut world = dem_setup::empty_world(ls, grid, table, &dt)?;
-        world.config.blowup = dem_setup::coupled_blowup_limits(&ls.scene, &particle);
+        world.config.blowup = blowup;
         world
             .import_state(&restore_dem(&r)?)
             .map_err(|e| StageError::bad_input(format!("{}: {e}", path.display())))?;

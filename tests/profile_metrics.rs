@@ -65,6 +65,48 @@ fn profile_stable_detector_synthetic() {
     assert!(detect_stable(&[0.0, 0.0], &series(&[0.0, 0.0], 0.0, 0.0), 0.05, 0.2).is_err());
 }
 
+/// The two figures reported beside criterion (3): ripple-like noise of +-a on a fixed profile
+/// shows a snapshot-to-snapshot floor of 2a and no change of the window mean; a steady drift
+/// at rate r shows r dt from snapshot to snapshot and r x window between window means.
+#[test]
+fn profile_stable_noise_floor_and_window_mean() {
+    let ts = times(25, 0.05); // 0 .. 1.2 s, 4 snapshots per 0.2 s window
+    let a = 0.04;
+    let noisy: Vec<Vec<f64>> = (0..ts.len())
+        .map(|j| {
+            let e = if j % 2 == 0 { a } else { -a };
+            vec![0.5 + e, 1.0, 0.7 - e]
+        })
+        .collect();
+    let st = detect_stable(&ts, &noisy, 0.05, 0.2).unwrap();
+    println!("ripples +-{a}: {st:?}");
+    assert!(!st.stable_at_end, "0.08 per snapshot is over the 5 %");
+    assert!((st.snapshot_noise_floor.unwrap() - 2.0 * a).abs() < 1e-12);
+    assert!(st.window_mean_change.unwrap() < 1e-12);
+
+    let drift = series(&ts, 0.5, 10.0);
+    let st = detect_stable(&ts, &drift, 0.05, 0.2).unwrap();
+    assert!((st.snapshot_noise_floor.unwrap() - 0.5 * 0.05).abs() < 1e-12);
+    assert!((st.window_mean_change.unwrap() - 0.5 * 0.2).abs() < 1e-12);
+
+    // A resumed run's repeated snapshot (1 us after the last) does not pull the floor down.
+    let mut tr = ts.clone();
+    tr.insert(23, ts[22] + 1e-6);
+    let mut dr = drift.clone();
+    dr.insert(23, drift[22].clone());
+    let st = detect_stable(&tr, &dr, 0.05, 0.2).unwrap();
+    assert!(
+        (st.snapshot_noise_floor.unwrap() - 0.025).abs() < 1e-12,
+        "{st:?}"
+    );
+
+    // Shorter than two windows: no window-mean figure.
+    let short = times(6, 0.05);
+    let st = detect_stable(&short, &series(&short, 0.5, 10.0), 0.05, 0.2).unwrap();
+    assert_eq!(st.window_mean_change, None);
+    assert!(st.snapshot_noise_floor.is_some());
+}
+
 const D: f64 = 0.003;
 const R: f64 = D / 2.0;
 

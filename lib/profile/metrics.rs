@@ -43,6 +43,15 @@ pub struct StableState {
     pub final_window_max_change: Option<f64>,
     /// `final_window_max_change < tolerance`.
     pub stable_at_end: bool,
+    /// Reported beside the criterion, never judged: the median, over consecutive snapshot pairs
+    /// in the last window, of the largest per-bin change from one snapshot to the next. Over one
+    /// snapshot interval a steady drift moves least, so this is the floor the per-bin measure
+    /// sees from grain-count noise and migrating ripples alone (None without such a pair).
+    pub snapshot_noise_floor: Option<f64>,
+    /// Reported, never judged: the largest per-bin change between s/s_max averaged over the last
+    /// window and averaged over the window before it, which filters what moves faster than the
+    /// window (None if the series does not cover two windows).
+    pub window_mean_change: Option<f64>,
 }
 
 /// Stable-state detector on s/s_max profiles `norm[j]` at `times[j]` (strictly increasing).
@@ -112,7 +121,63 @@ pub fn detect_stable(
         t_stable_s: t_stable,
         final_window_max_change: final_change,
         stable_at_end: final_change.is_some_and(|c| c < tolerance),
+        snapshot_noise_floor: noise_floor(times, norm, window_s, eps),
+        window_mean_change: window_mean_change(times, norm, window_s, eps),
     })
+}
+
+/// Median over consecutive pairs ending in the last window (times > t_end - window) of the
+/// per-bin max change. Pairs closer than half the median spacing of the series are left out: a
+/// resumed run's first snapshot repeats the state its predecessor ended with.
+fn noise_floor(times: &[f64], norm: &[Vec<f64>], window_s: f64, eps: f64) -> Option<f64> {
+    let n = times.len();
+    if n < 2 {
+        return None;
+    }
+    let mut gaps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    gaps.sort_by(f64::total_cmp);
+    let typical = gaps[gaps.len() / 2];
+    let t_from = times[n - 1] - window_s + eps;
+    let mut changes: Vec<f64> = (1..n)
+        .filter(|&j| times[j] > t_from && times[j] - times[j - 1] >= 0.5 * typical)
+        .map(|j| max_abs_diff(&norm[j], &norm[j - 1]))
+        .collect();
+    if changes.is_empty() {
+        return None;
+    }
+    changes.sort_by(f64::total_cmp);
+    let m = changes.len();
+    Some(if m % 2 == 1 {
+        changes[m / 2]
+    } else {
+        0.5 * (changes[m / 2 - 1] + changes[m / 2])
+    })
+}
+
+/// Per-bin max of |mean over (t_end - window, t_end] - mean over (t_end - 2 window, t_end - window]|.
+fn window_mean_change(times: &[f64], norm: &[Vec<f64>], window_s: f64, eps: f64) -> Option<f64> {
+    let n = times.len();
+    if n == 0 || times[n - 1] - times[0] < 2.0 * window_s - eps {
+        return None;
+    }
+    let t1 = times[n - 1] - window_s + eps;
+    let t0 = t1 - window_s;
+    let mean = |keep: &dyn Fn(f64) -> bool| -> Option<Vec<f64>> {
+        let rows: Vec<&Vec<f64>> = (0..n)
+            .filter(|&j| keep(times[j]))
+            .map(|j| &norm[j])
+            .collect();
+        let first = rows.first()?;
+        let mut m = vec![0.0; first.len()];
+        for r in &rows {
+            m.iter_mut().zip(r.iter()).for_each(|(a, v)| *a += v);
+        }
+        m.iter_mut().for_each(|a| *a /= rows.len() as f64);
+        Some(m)
+    };
+    let last = mean(&|t| t > t1)?;
+    let before = mean(&|t| t > t0 && t <= t1)?;
+    Some(max_abs_diff(&last, &before))
 }
 
 /// Everything metrics.json holds.

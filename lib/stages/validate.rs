@@ -194,8 +194,10 @@ fn stable_in(
     let t = m.evolution_times_s.last().copied().unwrap_or(0.0);
     let text = match st.final_window_max_change {
         Some(c) => format!(
-            "t = {t:.4} s: s/s_max changed by {c:.4} over the last {} s (tolerance {})",
-            s.window_s, s.tolerance
+            "t = {t:.4} s: s/s_max changed by {c:.4} over the last {} s (tolerance {}; snapshot to snapshot {})",
+            s.window_s,
+            s.tolerance,
+            st.snapshot_noise_floor.map_or("n/a".into(), |v| format!("{v:.4}")),
         ),
         None => format!(
             "t = {t:.4} s: the snapshots do not yet cover a window of {} s",

@@ -237,9 +237,18 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
             let when = st.t_stable_s.map_or("not reached".into(), |t| {
                 format!("stable from t = {t:.3} s (paper: {:.1} s)", s.paper_time_s)
             });
+            let or_na = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.3}"));
             (
                 st.stable_at_end,
-                format!("{when}; change of s/s_max over the last {} s: {change}; run ended at t = {t_end:.3} s (cap {:.2} s)", s.window_s, s.cap_time_s),
+                format!(
+                    "{when}; change of s/s_max over the last {w} s: {change}; run ended at t = {t_end:.3} s (cap {:.2} s). \
+                     Reported, not judged: snapshot-to-snapshot change (median over the last {w} s) {}, \
+                     change of the {w} s-averaged s/s_max from the window before {}",
+                    s.cap_time_s,
+                    or_na(st.snapshot_noise_floor),
+                    or_na(st.window_mean_change),
+                    w = s.window_s,
+                ),
             )
         }
     };

@@ -271,6 +271,7 @@ fn write_bed(path: &Path, scene: &snowdrift::scene::LoadedScene, stage: Stage) {
             removed: 0,
             forces_valid: false,
             ke_monitor: KeMonitor::new(),
+            neighbour_reference: None,
         },
     )
     .unwrap();

@@ -122,6 +122,30 @@ fn export_import_continue_equals_uninterrupted_run() {
         second.step
     );
     assert!(same && same_c);
+    // The array order too (the coupling sums particles into cells in it): the import resumes
+    // the rebuild schedule from the exported reference positions.
+    assert!(state.neighbour_reference.is_some());
+    // Same schedule: the resumed run's first rebuild repeats the exporter's last, at the reference.
+    assert_eq!(
+        full.neighbour_rebuilds() + 1,
+        first.neighbour_rebuilds() + second.neighbour_rebuilds()
+    );
+    assert!(
+        full.particles.id == second.particles.id,
+        "array order differs after the restart"
+    );
+    // Without the reference (a checkpoint of another writer) the physics is the same, but the
+    // forced rebuild at the import permutes by the current positions.
+    let mut legacy = make();
+    let mut bare = state.clone();
+    bare.neighbour_reference = None;
+    legacy.import_state(&bare).unwrap();
+    pool(1).install(|| legacy.run(n).unwrap());
+    assert!(fingerprint(&legacy) == fingerprint(&full));
+    println!(
+        "array order after the restart: with the reference identical, without it identical: {}",
+        legacy.particles.id == full.particles.id
+    );
     assert_eq!(full.step, second.step);
     assert_eq!(full.time_s.to_bits(), second.time_s.to_bits());
     assert_eq!(full.removed, second.removed);

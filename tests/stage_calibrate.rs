@@ -85,6 +85,7 @@ fn write_ckpt(path: &Path, scene: &LoadedScene, e: f64, has_bed: bool, t_end: f6
             removed: 0,
             forces_valid: false,
             ke_monitor: KeMonitor::new(),
+            neighbour_reference: None,
         },
     )
     .unwrap();

@@ -106,6 +106,7 @@ fn dem_state(p: Particles, time_s: f64, step: u64) -> DemState {
         removed: 0,
         forces_valid: false,
         ke_monitor: KeMonitor::new(),
+        neighbour_reference: None,
     }
 }
 

@@ -74,6 +74,14 @@ pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
         write_attr_u64(&m, "ke_window_steps", k.window_steps)?;
         write_attr_f64(&m, "ke_previous_mean_j", k.previous_mean_j)?;
         write_attr_f64(&m, "ke_last_j", k.last_ke_j)?;
+        if let Some(r) = &s.neighbour_reference {
+            write_v3(
+                &m,
+                "neighbour_reference_position",
+                r,
+                "m (positions at the last neighbour-list rebuild, in particle order; optional)",
+            )?;
+        }
         Ok(())
     })()
     .map_err(|e| w.err(e))
@@ -134,6 +142,13 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
                 window_steps: read_attr_u64(&m, "ke_window_steps")?,
                 previous_mean_j: read_attr_f64(&m, "ke_previous_mean_j")?,
                 last_ke_j: read_attr_f64(&m, "ke_last_j")?,
+            },
+            // Optional: without it the resumed run rebuilds at its current positions (same
+            // physics, round-off differences in the coupling's sums over particles).
+            neighbour_reference: if m.link_exists("neighbour_reference_position") {
+                Some(read_v3(&m, "neighbour_reference_position")?)
+            } else {
+                None
             },
         })
     })()

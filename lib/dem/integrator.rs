@@ -246,6 +246,7 @@ impl World {
     /// neighbour list are recomputed before the next step.
     /// The kinetic-energy growth monitor restarts, since an edit may add energy legitimately.
     pub fn invalidate(&mut self) {
+        self.nl.forget_reference();
         self.needs_rebuild = true;
         self.forces_valid = false;
         self.ke = KeMonitor::new();

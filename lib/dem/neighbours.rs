@@ -106,12 +106,17 @@ pub struct NeighbourList {
     pub wall_reach: Vec<u64>,
     /// Positions at the last rebuild.
     pub ref_pos: Vec<V3>,
+    /// Positions of the last rebuild of the run a checkpoint came from, in its array order: the
+    /// next rebuild grids these instead of the current positions (see [`Self::restore_reference`]).
+    restored_ref: Option<Vec<V3>>,
     /// Number of rebuilds so far (diagnostic).
     pub rebuilds: u64,
     // Cell grid of the last rebuild.
     cell_start: Vec<u32>,
     cell_key: Vec<u64>,
     sorted_key: Vec<u64>,
+    /// Occupied cell -> particle range in cell order (the sparse grid only).
+    cell_map: rustc_hash::FxHashMap<u64, (u32, u32)>,
     perm: Vec<u32>,
     counts: Vec<u32>,
     /// (id_a, id_b, history) of touching pairs, sorted, for carrying history over a rebuild.
@@ -197,9 +202,38 @@ impl NeighbourList {
         self.carry_preloaded.then_some(&self.carry[..])
     }
 
+    /// After an import: make the next rebuild reproduce the list the exporting run held, built
+    /// at `reference` (its positions at its last rebuild, in the same array order). The arrays
+    /// are already in cell order of those positions, so the rebuild's permutation is the
+    /// identity, and the displacement trigger counts from the same origin: the resumed run
+    /// rebuilds at the same steps, into the same order, as the uninterrupted one. Array order
+    /// matters beyond the DEM: the coupling sums particles into cells in it.
+    pub fn restore_reference(&mut self, reference: Vec<V3>) {
+        self.restored_ref = Some(reference);
+    }
+
+    /// Positions were edited from outside: grid the current ones at the next rebuild.
+    pub fn forget_reference(&mut self) {
+        self.restored_ref = None;
+    }
+
+    /// The positions the current list was built at (for the checkpoint): a restored reference
+    /// not yet used, else the last rebuild's unless the list is `stale` or awaits a rebuild;
+    /// None then (the next rebuild grids the current positions).
+    pub fn reference(&self, n: usize, stale: bool) -> Option<&[V3]> {
+        let r = match &self.restored_ref {
+            Some(r) => r,
+            None if stale || self.carry_preloaded => return None,
+            None => &self.ref_pos,
+        };
+        (r.len() == n).then_some(&r[..])
+    }
+
     /// Key the histories of touching pairs by particle id (before array indices change, e.g. by
     /// removal); they are attached again at the next rebuild.
     pub fn stash_history(&mut self, ids: &[u64]) {
+        // The arrays are about to change (a removal), so a restored reference no longer applies.
+        self.restored_ref = None;
         if self.carry_preloaded {
             return;
         }
@@ -249,6 +283,7 @@ impl NeighbourList {
         domain: &Domain,
     ) -> Result<(), String> {
         let n = parts.len();
+        let mut at = self.restored_ref.take().filter(|r| r.len() == n);
         // 1. Keep the histories of touching pairs (ids survive the permutation).
         self.stash_history(&parts.id);
         self.carry_preloaded = false;
@@ -272,8 +307,12 @@ impl NeighbourList {
         // 2. Grid over the particles' bounding box in x-z, the whole span in y.
         let mut r_max: f64 = 0.0;
         let (mut x_lo, mut x_hi, mut z_lo, mut z_hi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        let grid_pos = |parts: &Particles, at: &Option<Vec<V3>>, i: usize| match at {
+            Some(a) => a[i],
+            None => parts.pos[i],
+        };
         for i in 0..n {
-            let p = parts.pos[i];
+            let p = grid_pos(parts, &at, i);
             r_max = r_max.max(parts.radius[i]);
             x_lo = x_lo.min(p[0]);
             x_hi = x_hi.max(p[0]);
@@ -312,7 +351,7 @@ impl NeighbourList {
         // 3. Sort by cell -> permutation into cell order.
         self.cell_key.clear();
         for i in 0..n {
-            let (ix, iy, iz) = grid.coords(parts.pos[i]);
+            let (ix, iy, iz) = grid.coords(grid_pos(parts, &at, i));
             self.cell_key.push(grid.index(ix, iy, iz) as u64);
         }
         self.perm.clear();
@@ -348,24 +387,40 @@ impl NeighbourList {
         self.sorted_key.clear();
         self.sorted_key
             .extend(self.perm.iter().map(|&i| self.cell_key[i as usize]));
+        self.cell_map.clear();
+        if !dense {
+            let mut s = 0;
+            while s < n {
+                let k = self.sorted_key[s];
+                let e = s + self.sorted_key[s..].partition_point(|&q| q == k);
+                self.cell_map.insert(k, (s as u32, e as u32));
+                s = e;
+            }
+        }
         parts.permute(&self.perm, &mut self.scratch);
         wh.permute(&self.perm, &mut self.scratch_wh, &mut self.scratch_wt);
+        if let Some(a) = at.as_mut() {
+            self.scratch.v3.clear();
+            self.scratch
+                .v3
+                .extend(self.perm.iter().map(|&k| a[k as usize]));
+            a.copy_from_slice(&self.scratch.v3);
+        }
 
         // 4. Count the pairs each particle owns (it has the smaller id), in parallel.
         let skin = self.skin_m;
-        let pos = &parts.pos;
+        let pos = at.as_deref().unwrap_or(&parts.pos);
         let rad = &parts.radius;
         let ids = &parts.id;
         let cell_start = &self.cell_start;
-        let sorted_key = &self.sorted_key;
+        let cell_map = &self.cell_map;
         let range = |c: usize| -> (usize, usize) {
             if dense {
                 (cell_start[c] as usize, cell_start[c + 1] as usize)
             } else {
-                let c = c as u64;
-                let s = sorted_key.partition_point(|&k| k < c);
-                let e = s + sorted_key[s..].partition_point(|&k| k == c);
-                (s, e)
+                cell_map
+                    .get(&(c as u64))
+                    .map_or((0, 0), |&(s, e)| (s as usize, e as usize))
             }
         };
         let visit = |i: usize, f: &mut dyn FnMut(usize)| {
@@ -532,7 +587,7 @@ impl NeighbourList {
             });
 
         self.ref_pos.clear();
-        self.ref_pos.extend_from_slice(&parts.pos);
+        self.ref_pos.extend_from_slice(pos);
         Ok(())
     }
 }

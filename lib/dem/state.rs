@@ -45,6 +45,9 @@ pub struct DemState {
     /// force evaluation).
     pub forces_valid: bool,
     pub ke_monitor: KeMonitor,
+    /// Positions at the neighbour list's last rebuild, in array order (None if a rebuild is due
+    /// anyway). With it an import resumes the rebuild schedule and array order exactly.
+    pub neighbour_reference: Option<Vec<V3>>,
 }
 
 impl World {
@@ -94,6 +97,10 @@ impl World {
             removed: self.removed,
             forces_valid: self.forces_valid,
             ke_monitor: self.ke,
+            neighbour_reference: self
+                .nl
+                .reference(self.particles.len(), self.needs_rebuild)
+                .map(<[V3]>::to_vec),
         }
     }
 
@@ -176,7 +183,18 @@ impl World {
         }
         self.particles = p.clone();
         self.wall_hist = wh;
+        if let Some(r) = &s.neighbour_reference {
+            if r.len() != n {
+                return Err(format!(
+                    "neighbour reference positions have {} rows, ids have {n}",
+                    r.len()
+                ));
+            }
+        }
         self.nl.preload_history(&pc.id_i, &pc.id_j, &pc.disp);
+        if let Some(r) = &s.neighbour_reference {
+            self.nl.restore_reference(r.clone());
+        }
         self.rng = super::rng::DemRng::import(&s.rng);
         self.step = s.step;
         self.time_s = s.time_s;

@@ -903,6 +903,10 @@ pub struct CoupleSummary {
     pub last_checkpoint: PathBuf,
     pub dt: TimeStep,
     pub n_sub: u32,
+    /// DEM steps taken and neighbour-list rebuilds made by this invocation (a rebuild is due
+    /// when any particle moved half the skin, so fast airborne grains set the rate).
+    pub dem_steps: u64,
+    pub neighbour_rebuilds: u64,
 }
 
 /// Load run/flow0.h5, computing it first if absent.
@@ -1030,5 +1034,7 @@ pub fn run(
         last_checkpoint: last_ckpt,
         dt: run.dt.clone(),
         n_sub: run.n_sub,
+        dem_steps: (run.clock.coupling_counter - start_counter) * run.n_sub as u64,
+        neighbour_rebuilds: run.world.neighbour_rebuilds(),
     })
 }

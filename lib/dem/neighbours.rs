@@ -117,6 +117,10 @@ pub struct NeighbourList {
     sorted_key: Vec<u64>,
     /// Occupied cell -> particle range in cell order (the sparse grid only).
     cell_map: rustc_hash::FxHashMap<u64, (u32, u32)>,
+    /// Per search task, the partners it found (in owner order).
+    chunk_pairs: Vec<Vec<u32>>,
+    /// `carry` rows of smaller id q: `carry_start[q]..carry_start[q + 1]`.
+    carry_start: Vec<u32>,
     perm: Vec<u32>,
     counts: Vec<u32>,
     /// (id_a, id_b, history) of touching pairs, sorted, for carrying history over a rebuild.
@@ -158,6 +162,77 @@ impl CellGrid {
     #[inline(always)]
     fn index(&self, ix: usize, iy: usize, iz: usize) -> usize {
         (ix * self.nz + iz) * self.ny + iy
+    }
+}
+
+/// Particles per task of the pair search.
+const SEARCH_CHUNK: usize = 512;
+
+/// The read-only state of one rebuild's pair search.
+struct PairSearch<'a> {
+    pos: &'a [V3],
+    rad: &'a [f64],
+    ids: &'a [u64],
+    grid: CellGrid,
+    dense: bool,
+    cell_start: &'a [u32],
+    cell_map: &'a rustc_hash::FxHashMap<u64, (u32, u32)>,
+    domain: &'a Domain,
+    skin: f64,
+}
+
+impl PairSearch<'_> {
+    /// Particles of the cell `c` (an index range in cell order).
+    #[inline(always)]
+    fn range(&self, c: usize) -> (usize, usize) {
+        if self.dense {
+            (self.cell_start[c] as usize, self.cell_start[c + 1] as usize)
+        } else {
+            self.cell_map
+                .get(&(c as u64))
+                .map_or((0, 0), |&(s, e)| (s as usize, e as usize))
+        }
+    }
+
+    /// Calls `f(j)` for every particle j of larger id within r_i + r_j + skin of particle i.
+    #[inline(always)]
+    fn visit(&self, i: usize, mut f: impl FnMut(usize)) {
+        let g = &self.grid;
+        let (nx, ny, nz) = (g.nx, g.ny, g.nz);
+        let p = self.pos[i];
+        let (ix, iy, iz) = g.coords(p);
+        let mut ys = [iy; 3];
+        let nys = if ny >= 3 {
+            ys = [(iy + ny - 1) % ny, iy, (iy + 1) % ny];
+            3
+        } else if ny == 2 {
+            ys = [0, 1, 0];
+            2
+        } else {
+            1
+        };
+        let id_i = self.ids[i];
+        let ri = self.rad[i];
+        for kx in ix.saturating_sub(1)..(ix + 2).min(nx) {
+            for kz in iz.saturating_sub(1)..(iz + 2).min(nz) {
+                for &ky in &ys[..nys] {
+                    let (cs0, cs1) = self.range(g.index(kx, ky, kz));
+                    for j in cs0..cs1 {
+                        if self.ids[j] <= id_i {
+                            continue;
+                        }
+                        let q = self.pos[j];
+                        let dx = p[0] - q[0];
+                        let dy = self.domain.min_image_y(p[1] - q[1]);
+                        let dz = p[2] - q[2];
+                        let cut = ri + self.rad[j] + self.skin;
+                        if dx * dx + dy * dy + dz * dz < cut * cut {
+                            f(j);
+                        }
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -407,68 +482,41 @@ impl NeighbourList {
             a.copy_from_slice(&self.scratch.v3);
         }
 
-        // 4. Count the pairs each particle owns (it has the smaller id), in parallel.
-        let skin = self.skin_m;
+        // 4. The pairs each particle owns (it has the smaller id), sorted by partner id: one
+        // search pass into per-chunk buffers (kept across rebuilds), then concatenated in
+        // particle order, so the list does not depend on the thread count.
         let pos = at.as_deref().unwrap_or(&parts.pos);
-        let rad = &parts.radius;
-        let ids = &parts.id;
-        let cell_start = &self.cell_start;
-        let cell_map = &self.cell_map;
-        let range = |c: usize| -> (usize, usize) {
-            if dense {
-                (cell_start[c] as usize, cell_start[c + 1] as usize)
-            } else {
-                cell_map
-                    .get(&(c as u64))
-                    .map_or((0, 0), |&(s, e)| (s as usize, e as usize))
-            }
+        let (ids, rad, skin) = (&parts.id, &parts.radius, self.skin_m);
+        let search = PairSearch {
+            pos,
+            rad,
+            ids,
+            grid,
+            dense,
+            cell_start: &self.cell_start,
+            cell_map: &self.cell_map,
+            domain,
+            skin,
         };
-        let visit = |i: usize, f: &mut dyn FnMut(usize)| {
-            let p = pos[i];
-            let (ix, iy, iz) = grid.coords(p);
-            let mut ys = [iy; 3];
-            let nys = if ny >= 3 {
-                ys = [(iy + ny - 1) % ny, iy, (iy + 1) % ny];
-                3
-            } else if ny == 2 {
-                ys = [0, 1, 0];
-                2
-            } else {
-                1
-            };
-            let id_i = ids[i];
-            let ri = rad[i];
-            for kx in ix.saturating_sub(1)..(ix + 2).min(nx) {
-                for kz in iz.saturating_sub(1)..(iz + 2).min(nz) {
-                    for &ky in &ys[..nys] {
-                        let (cs0, cs1) = range(grid.index(kx, ky, kz));
-                        for j in cs0..cs1 {
-                            if ids[j] <= id_i {
-                                continue;
-                            }
-                            let q = pos[j];
-                            let dx = p[0] - q[0];
-                            let dy = domain.min_image_y(p[1] - q[1]);
-                            let dz = p[2] - q[2];
-                            let cut = ri + rad[j] + skin;
-                            if dx * dx + dy * dy + dz * dz < cut * cut {
-                                f(j);
-                            }
-                        }
-                    }
-                }
-            }
-        };
+        let n_chunks = n.div_ceil(SEARCH_CHUNK);
+        if self.chunk_pairs.len() < n_chunks {
+            self.chunk_pairs.resize_with(n_chunks, Vec::new);
+        }
         self.counts.clear();
         self.counts.resize(n, 0);
-        self.counts
+        self.chunk_pairs[..n_chunks]
             .par_iter_mut()
+            .zip(self.counts.par_chunks_mut(SEARCH_CHUNK))
             .enumerate()
-            .with_min_len(256)
-            .for_each(|(i, c)| {
-                let mut k = 0u32;
-                visit(i, &mut |_| k += 1);
-                *c = k;
+            .for_each(|(c, (buf, counts))| {
+                buf.clear();
+                for (o, count) in counts.iter_mut().enumerate() {
+                    let i = c * SEARCH_CHUNK + o;
+                    let s = buf.len();
+                    search.visit(i, |j| buf.push(j as u32));
+                    buf[s..].sort_unstable_by_key(|&j| ids[j as usize]);
+                    *count = (buf.len() - s) as u32;
+                }
             });
         self.own_start.clear();
         self.own_start.push(0);
@@ -483,30 +531,14 @@ impl NeighbourList {
             ));
         }
         let np = acc as usize;
-        self.pair_a.clear();
-        self.pair_a.resize(np, 0);
         self.pair_b.clear();
-        self.pair_b.resize(np, 0);
-        {
-            let pa = SyncPtr(self.pair_a.as_mut_ptr());
-            let pb = SyncPtr(self.pair_b.as_mut_ptr());
-            let starts = &self.own_start;
-            (0..n).into_par_iter().with_min_len(256).for_each(|i| {
-                let (s, e) = (starts[i] as usize, starts[i + 1] as usize);
-                let mut k = s;
-                visit(i, &mut |j| {
-                    // SAFETY: particle i writes only its own range starts[i]..starts[i+1] of
-                    // the pair arrays, which were sized to the total count; ranges are disjoint.
-                    unsafe {
-                        *pa.get().add(k) = i as u32;
-                        *pb.get().add(k) = j as u32;
-                    }
-                    k += 1;
-                });
-                // SAFETY: the same disjoint range, now complete.
-                let own = unsafe { std::slice::from_raw_parts_mut(pb.get().add(s), e - s) };
-                own.sort_unstable_by_key(|&j| ids[j as usize]);
-            });
+        for buf in &self.chunk_pairs[..n_chunks] {
+            self.pair_b.extend_from_slice(buf);
+        }
+        self.pair_a.clear();
+        for (i, &c) in self.counts.iter().enumerate() {
+            self.pair_a
+                .extend(std::iter::repeat_n(i as u32, c as usize));
         }
 
         // 5. Attach carried history.
@@ -517,7 +549,19 @@ impl NeighbourList {
         self.reaction.clear();
         self.reaction.resize(np, Reaction::default());
         if !self.carry.is_empty() {
+            // `carry` is sorted by (smaller id, larger id): index it by the smaller id, so a
+            // pair searches only its owner's few carried partners.
             let carry = &self.carry;
+            let max_lo = carry.last().map_or(0, |c| c.0) as usize;
+            self.carry_start.clear();
+            self.carry_start.resize(max_lo + 2, 0);
+            for c in carry {
+                self.carry_start[c.0 as usize + 1] += 1;
+            }
+            for q in 0..=max_lo {
+                self.carry_start[q + 1] += self.carry_start[q];
+            }
+            let starts = &self.carry_start;
             let pa = &self.pair_a;
             let pb = &self.pair_b;
             self.hist
@@ -526,9 +570,14 @@ impl NeighbourList {
                 .enumerate()
                 .with_min_len(1024)
                 .for_each(|(k, (h, t))| {
-                    let key = (ids[pa[k] as usize], ids[pb[k] as usize]);
-                    if let Ok(f) = carry.binary_search_by(|x| (x.0, x.1).cmp(&key)) {
-                        *h = carry[f].2;
+                    let lo = ids[pa[k] as usize] as usize;
+                    if lo > max_lo {
+                        return;
+                    }
+                    let own = &carry[starts[lo] as usize..starts[lo + 1] as usize];
+                    let hi = ids[pb[k] as usize];
+                    if let Ok(f) = own.binary_search_by_key(&hi, |x| x.1) {
+                        *h = own[f].2;
                         *t = true;
                     }
                 });

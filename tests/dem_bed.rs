@@ -125,11 +125,11 @@ fn export_import_continue_equals_uninterrupted_run() {
     // The array order too (the coupling sums particles into cells in it): the import resumes
     // the rebuild schedule from the exported reference positions.
     assert!(state.neighbour_reference.is_some());
-    // Same schedule: the resumed run's first rebuild repeats the exporter's last, at the reference.
-    assert_eq!(
-        full.neighbour_rebuilds() + 1,
-        first.neighbour_rebuilds() + second.neighbour_rebuilds()
-    );
+    // Same schedule: the resumed run's first rebuild repeats the exporter's last at the reference
+    // (one extra), or is the uninterrupted run's own if that one fell on this step.
+    let extra =
+        first.neighbour_rebuilds() + second.neighbour_rebuilds() - full.neighbour_rebuilds();
+    assert!(extra <= 1, "{extra} extra rebuilds after the restart");
     assert!(
         full.particles.id == second.particles.id,
         "array order differs after the restart"
@@ -149,6 +149,53 @@ fn export_import_continue_equals_uninterrupted_run() {
     assert_eq!(full.step, second.step);
     assert_eq!(full.time_s.to_bits(), second.time_s.to_bits());
     assert_eq!(full.removed, second.removed);
+}
+
+/// An export on the step before a rebuild falls due: the drift of the resumed run's first step
+/// takes some grain past half the skin from the reference, so its first rebuild must grid the
+/// current positions, as the uninterrupted run does, not the reference.
+#[test]
+fn restart_on_the_step_before_a_rebuild_keeps_order_and_bits() {
+    let make = || boxed_bed(1500, 0.04, 0.011, 0.3, ContactModelSpec::default(), 12).unwrap();
+    let total = 1600;
+    // The first step after 600 at which the uninterrupted run rebuilds.
+    let mut probe = make();
+    pool(2).install(|| probe.run(600).unwrap());
+    let mut m = 600;
+    loop {
+        let before = probe.neighbour_rebuilds();
+        pool(2).install(|| probe.run(1).unwrap());
+        if probe.neighbour_rebuilds() > before {
+            break;
+        }
+        m += 1;
+        assert!(m < total, "no rebuild between 600 and {total} steps");
+    }
+    let mut full = make();
+    pool(2).install(|| full.run(total).unwrap());
+    let mut first = make();
+    pool(2).install(|| first.run(m).unwrap());
+    let state = first.export_state();
+    assert!(state.neighbour_reference.is_some());
+    let mut second = make();
+    second.import_state(&state).unwrap();
+    pool(1).install(|| second.run(total - m).unwrap());
+    println!(
+        "export at step {m}, a rebuild due at step {}: order identical {}, state identical {}",
+        m + 1,
+        full.particles.id == second.particles.id,
+        fingerprint(&full) == fingerprint(&second)
+    );
+    assert!(
+        full.particles.id == second.particles.id,
+        "array order differs after the restart"
+    );
+    assert!(fingerprint(&full) == fingerprint(&second));
+    assert_eq!(
+        first.neighbour_rebuilds() + second.neighbour_rebuilds(),
+        full.neighbour_rebuilds(),
+        "the resumed run's first rebuild is the uninterrupted run's own"
+    );
 }
 
 /// The settle stage removes fallen grains between steps and checkpoints right after: the pair

@@ -237,6 +237,7 @@ impl World {
             .particles
             .push(pos, radius_m, m.density_kg_m3, material);
         self.wall_hist.resize(self.particles.len());
+        self.nl.forget_reference();
         self.needs_rebuild = true;
         self.forces_valid = false;
         Ok(id)

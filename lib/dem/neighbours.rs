@@ -283,8 +283,9 @@ impl NeighbourList {
     /// identity, and the displacement trigger counts from the same origin: the resumed run
     /// rebuilds at the same steps, into the same order, as the uninterrupted one. Array order
     /// matters beyond the DEM: the coupling sums particles into cells in it.
-    pub fn restore_reference(&mut self, reference: Vec<V3>) {
-        self.restored_ref = Some(reference);
+    /// `None` drops any reference an earlier import left.
+    pub fn restore_reference(&mut self, reference: Option<Vec<V3>>) {
+        self.restored_ref = reference;
     }
 
     /// Positions were edited from outside: grid the current ones at the next rebuild.
@@ -332,11 +333,15 @@ impl NeighbourList {
 
     /// Largest squared displacement since the last rebuild (y by minimum image).
     pub fn max_displacement2(&self, pos: &[V3], domain: &Domain) -> f64 {
-        if self.ref_pos.len() != pos.len() {
+        Self::max_displacement2_from(pos, &self.ref_pos, domain)
+    }
+
+    fn max_displacement2_from(pos: &[V3], reference: &[V3], domain: &Domain) -> f64 {
+        if reference.len() != pos.len() {
             return f64::INFINITY;
         }
         pos.par_iter()
-            .zip(self.ref_pos.par_iter())
+            .zip(reference.par_iter())
             .with_min_len(1024)
             .map(|(p, r)| {
                 let dx = p[0] - r[0];
@@ -358,7 +363,13 @@ impl NeighbourList {
         domain: &Domain,
     ) -> Result<(), String> {
         let n = parts.len();
-        let mut at = self.restored_ref.take().filter(|r| r.len() == n);
+        // A reference is used only while it is one: the same particles, none farther than
+        // skin/2 from it (a checkpoint from another writer may carry anything).
+        let half_skin = 0.5 * self.skin_m;
+        let mut at = self.restored_ref.take().filter(|r| {
+            r.len() == n
+                && Self::max_displacement2_from(&parts.pos, r, domain) <= half_skin * half_skin
+        });
         // 1. Keep the histories of touching pairs (ids survive the permutation).
         self.stash_history(&parts.id);
         self.carry_preloaded = false;
@@ -409,9 +420,9 @@ impl NeighbourList {
         let nz = ((z_hi - z_lo) / cs) as usize + 1;
         let ny = ((w / cs) as usize).max(1);
         let n_cells = nx as u64 * ny as u64 * nz as u64;
-        // Dense cell array over the bounding box when it is compact (a bed); sorted cell keys
-        // with binary search when particles are spread thin (saltation over the whole domain),
-        // so memory stays O(N). Both give the same particle order (by cell, then old index).
+        // Dense cell array over the bounding box when it is compact (a bed); a hash map of the
+        // occupied cells when particles are spread thin (saltation over the whole domain), so
+        // memory stays O(N). Both give the same particle order (by cell, then old index).
         let dense = n_cells <= 8 * n as u64 + 4096;
         let grid = CellGrid {
             x0: x_lo,
@@ -550,16 +561,22 @@ impl NeighbourList {
         self.reaction.resize(np, Reaction::default());
         if !self.carry.is_empty() {
             // `carry` is sorted by (smaller id, larger id): index it by the smaller id, so a
-            // pair searches only its owner's few carried partners.
+            // pair searches only its owner's few carried partners. Ids only grow (inflow and
+            // removal), so past a few times N the index would cost more than it saves: then
+            // every pair searches all rows.
             let carry = &self.carry;
-            let max_lo = carry.last().map_or(0, |c| c.0) as usize;
+            let max_lo = carry.last().map_or(0, |c| c.0);
+            let indexed = max_lo <= 4 * n as u64 + 1024;
             self.carry_start.clear();
-            self.carry_start.resize(max_lo + 2, 0);
-            for c in carry {
-                self.carry_start[c.0 as usize + 1] += 1;
-            }
-            for q in 0..=max_lo {
-                self.carry_start[q + 1] += self.carry_start[q];
+            if indexed {
+                let max_lo = max_lo as usize;
+                self.carry_start.resize(max_lo + 2, 0);
+                for c in carry {
+                    self.carry_start[c.0 as usize + 1] += 1;
+                }
+                for q in 0..=max_lo {
+                    self.carry_start[q + 1] += self.carry_start[q];
+                }
             }
             let starts = &self.carry_start;
             let pa = &self.pair_a;
@@ -570,13 +587,16 @@ impl NeighbourList {
                 .enumerate()
                 .with_min_len(1024)
                 .for_each(|(k, (h, t))| {
-                    let lo = ids[pa[k] as usize] as usize;
-                    if lo > max_lo {
+                    let (lo, hi) = (ids[pa[k] as usize], ids[pb[k] as usize]);
+                    let own = if !indexed {
+                        &carry[..]
+                    } else if lo > max_lo {
                         return;
-                    }
-                    let own = &carry[starts[lo] as usize..starts[lo + 1] as usize];
-                    let hi = ids[pb[k] as usize];
-                    if let Ok(f) = own.binary_search_by_key(&hi, |x| x.1) {
+                    } else {
+                        let lo = lo as usize;
+                        &carry[starts[lo] as usize..starts[lo + 1] as usize]
+                    };
+                    if let Ok(f) = own.binary_search_by(|x| (x.0, x.1).cmp(&(lo, hi))) {
                         *h = own[f].2;
                         *t = true;
                     }

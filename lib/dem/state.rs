@@ -192,9 +192,7 @@ impl World {
             }
         }
         self.nl.preload_history(&pc.id_i, &pc.id_j, &pc.disp);
-        if let Some(r) = &s.neighbour_reference {
-            self.nl.restore_reference(r.clone());
-        }
+        self.nl.restore_reference(s.neighbour_reference.clone());
         self.rng = super::rng::DemRng::import(&s.rng);
         self.step = s.step;
         self.time_s = s.time_s;

@@ -114,7 +114,6 @@ pub struct NeighbourList {
     // Cell grid of the last rebuild.
     cell_start: Vec<u32>,
     cell_key: Vec<u64>,
-    sorted_key: Vec<u64>,
     /// Occupied cell -> particle range in cell order (the sparse grid only).
     cell_map: rustc_hash::FxHashMap<u64, (u32, u32)>,
     /// Per search task, the partners it found (in owner order).
@@ -393,12 +392,9 @@ impl NeighbourList {
         // 2. Grid over the particles' bounding box in x-z, the whole span in y.
         let mut r_max: f64 = 0.0;
         let (mut x_lo, mut x_hi, mut z_lo, mut z_hi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        let grid_pos = |parts: &Particles, at: &Option<Vec<V3>>, i: usize| match at {
-            Some(a) => a[i],
-            None => parts.pos[i],
-        };
+        let grid_pos: &[V3] = at.as_deref().unwrap_or(&parts.pos);
         for i in 0..n {
-            let p = grid_pos(parts, &at, i);
+            let p = grid_pos[i];
             r_max = r_max.max(parts.radius[i]);
             x_lo = x_lo.min(p[0]);
             x_hi = x_hi.max(p[0]);
@@ -437,7 +433,7 @@ impl NeighbourList {
         // 3. Sort by cell -> permutation into cell order.
         self.cell_key.clear();
         for i in 0..n {
-            let (ix, iy, iz) = grid.coords(grid_pos(parts, &at, i));
+            let (ix, iy, iz) = grid.coords(grid_pos[i]);
             self.cell_key.push(grid.index(ix, iy, iz) as u64);
         }
         self.perm.clear();
@@ -468,17 +464,17 @@ impl NeighbourList {
             let keys = &self.cell_key;
             self.perm.sort_unstable_by_key(|&i| (keys[i as usize], i));
         }
-        // Keys in the new order (sorted).
-        self.counts.clear();
-        self.sorted_key.clear();
-        self.sorted_key
-            .extend(self.perm.iter().map(|&i| self.cell_key[i as usize]));
+        // The sparse grid's occupied cells: runs of equal keys in the new (sorted) order.
         self.cell_map.clear();
         if !dense {
+            let key = |s: usize| self.cell_key[self.perm[s] as usize];
             let mut s = 0;
             while s < n {
-                let k = self.sorted_key[s];
-                let e = s + self.sorted_key[s..].partition_point(|&q| q == k);
+                let k = key(s);
+                let mut e = s + 1;
+                while e < n && key(e) == k {
+                    e += 1;
+                }
                 self.cell_map.insert(k, (s as u32, e as u32));
                 s = e;
             }

@@ -162,21 +162,21 @@ fn window_mean_change(times: &[f64], norm: &[Vec<f64>], window_s: f64, eps: f64)
     }
     let t1 = times[n - 1] - window_s + eps;
     let t0 = t1 - window_s;
-    let mean = |keep: &dyn Fn(f64) -> bool| -> Option<Vec<f64>> {
-        let rows: Vec<&Vec<f64>> = (0..n)
-            .filter(|&j| keep(times[j]))
-            .map(|j| &norm[j])
-            .collect();
-        let first = rows.first()?;
-        let mut m = vec![0.0; first.len()];
-        for r in &rows {
-            m.iter_mut().zip(r.iter()).for_each(|(a, v)| *a += v);
-        }
-        m.iter_mut().for_each(|a| *a /= rows.len() as f64);
-        Some(m)
+    let mean = |lo: f64, hi: f64| -> Option<Vec<f64>> {
+        let rows = (0..n).filter(|&j| times[j] > lo && times[j] <= hi);
+        let k = rows.clone().count();
+        (k > 0).then(|| {
+            let mut m = vec![0.0; norm[n - 1].len()];
+            for j in rows {
+                m.iter_mut()
+                    .zip(&norm[j])
+                    .for_each(|(a, v)| *a += v / k as f64);
+            }
+            m
+        })
     };
-    let last = mean(&|t| t > t1)?;
-    let before = mean(&|t| t > t0 && t <= t1)?;
+    let last = mean(t1, f64::INFINITY)?;
+    let before = mean(t0, t1)?;
     Some(max_abs_diff(&last, &before))
 }
 

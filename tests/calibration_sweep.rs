@@ -272,6 +272,7 @@ fn write_bed(path: &Path, scene: &snowdrift::scene::LoadedScene, stage: Stage) {
             forces_valid: false,
             ke_monitor: KeMonitor::new(),
             neighbour_reference: None,
+            neighbour_reference_skin: None,
         },
     )
     .unwrap();

@@ -139,6 +139,7 @@ fn export_import_continue_equals_uninterrupted_run() {
     let mut legacy = make();
     let mut bare = state.clone();
     bare.neighbour_reference = None;
+    bare.neighbour_reference_skin = None;
     legacy.import_state(&bare).unwrap();
     pool(1).install(|| legacy.run(n).unwrap());
     assert!(fingerprint(&legacy) == fingerprint(&full));
@@ -256,6 +257,15 @@ fn import_rejects_inconsistent_state() {
     s.pair_contacts.disp.push([0.0; 3]);
     let e = w.import_state(&s).unwrap_err();
     assert!(e.contains("unknown particle"), "{e}");
+    let mut s = w.export_state();
+    let n = s.particles.pos.len();
+    s.neighbour_reference = Some(s.particles.pos.clone());
+    s.neighbour_reference_skin = Some(vec![1e-3; n - 1]);
+    let e = w.import_state(&s).unwrap_err();
+    assert!(e.contains("skins have 49 rows, ids have 50"), "{e}");
+    s.neighbour_reference = None;
+    let e = w.import_state(&s).unwrap_err();
+    assert!(e.contains("skins given without reference positions"), "{e}");
 }
 
 #[test]

@@ -69,6 +69,7 @@ fn world(mats: MaterialTable, spec: ContactModelSpec, g: f64, dt: f64, ground: b
             span_m: W,
         },
         skin_m: 3e-4,
+        skin_horizon_steps: 0,
         contact: spec,
         blowup: BlowupLimits::default(),
     };

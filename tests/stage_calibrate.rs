@@ -86,6 +86,7 @@ fn write_ckpt(path: &Path, scene: &LoadedScene, e: f64, has_bed: bool, t_end: f6
             forces_valid: false,
             ke_monitor: KeMonitor::new(),
             neighbour_reference: None,
+            neighbour_reference_skin: None,
         },
     )
     .unwrap();

@@ -107,6 +107,7 @@ fn dem_state(p: Particles, time_s: f64, step: u64) -> DemState {
         forces_valid: false,
         ke_monitor: KeMonitor::new(),
         neighbour_reference: None,
+        neighbour_reference_skin: None,
     }
 }
 

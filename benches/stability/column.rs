@@ -109,6 +109,7 @@ fn dem_config(dt_s: f64, d: &DiameterDistribution) -> DemConfig {
             span_m: SPAN,
         },
         skin_m: 0.1 * d.mean_m,
+        skin_horizon_steps: 0,
         contact: ContactModelSpec {
             cohesion: CohesionKind::None,
             ..Default::default()

@@ -81,6 +81,14 @@ pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
                 r,
                 "m (positions at the last neighbour-list rebuild, in particle order; optional)",
             )?;
+            if let Some(sk) = &s.neighbour_reference_skin {
+                write_f64(
+                    &m,
+                    "neighbour_reference_skin",
+                    sk,
+                    "m (per-particle Verlet skin of that rebuild; optional, default the scene's)",
+                )?;
+            }
         }
         Ok(())
     })()
@@ -147,6 +155,11 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
             // physics, round-off differences in the coupling's sums over particles).
             neighbour_reference: if m.link_exists("neighbour_reference_position") {
                 Some(read_v3(&m, "neighbour_reference_position")?)
+            } else {
+                None
+            },
+            neighbour_reference_skin: if m.link_exists("neighbour_reference_skin") {
+                Some(read_f64(&m, "neighbour_reference_skin")?)
             } else {
                 None
             },

@@ -488,6 +488,8 @@ pub fn compute_forces<L: ContactLaw>(
 /// Monitors gathered during a kick (maxima are order independent).
 #[derive(Clone, Copy, Debug)]
 pub struct KickSummary {
+    /// Largest squared displacement since the rebuild, weighted by the list's
+    /// `disp_weight` (compared with (skin_m / 2)^2).
     pub max_disp2: f64,
     pub outside: bool,
     pub vmax2: f64,

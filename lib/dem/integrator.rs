@@ -44,7 +44,7 @@ struct KickParams {
 impl KickParams {
     avx2_dispatch! {
         /// Opening half kick and drift of one chunk, with its monitors (`ref_pos` empty: no list
-        /// yet, the displacement is infinite).
+        /// yet, the displacement is infinite; `disp_weight`: the list's per-particle weights).
         fn kick_drift_chunk / kick_drift_avx2 => kick_drift_impl(
             &self,
             x: &mut [V3],
@@ -56,6 +56,7 @@ impl KickParams {
             torque: &[V3],
             f_ext: &[V3],
             ref_pos: &[V3],
+            disp_weight: &[f64],
         ) -> KickSummary;
     }
 
@@ -72,6 +73,7 @@ impl KickParams {
         torque: &[V3],
         f_ext: &[V3],
         ref_pos: &[V3],
+        disp_weight: &[f64],
     ) -> KickSummary {
         let n = x.len();
         // Equal lengths let the compiler drop the bounds checks below.
@@ -99,12 +101,12 @@ impl KickParams {
             // NaN (a blown-up particle) compares false here: `outside` catches it.
             s.outside |= !dom.contains(*xi);
         }
-        if ref_pos.len() == n {
-            for (xi, r) in x.iter().zip(ref_pos) {
+        if ref_pos.len() == n && disp_weight.len() == n {
+            for ((xi, r), wt) in x.iter().zip(ref_pos).zip(disp_weight) {
                 let dx = xi[0] - r[0];
                 let dy = dom.min_image_y(xi[1] - r[1]);
                 let dz = xi[2] - r[2];
-                s.max_disp2 = s.max_disp2.max(dx * dx + dy * dy + dz * dz);
+                s.max_disp2 = s.max_disp2.max(wt * (dx * dx + dy * dy + dz * dz));
             }
         } else {
             s.max_disp2 = f64::INFINITY;
@@ -121,8 +123,11 @@ pub struct DemConfig {
     /// Gravitational acceleration [m/s^2] (default (0, 0, -9.81)).
     pub gravity_m_s2: V3,
     pub domain: Domain,
-    /// Verlet skin [m] (default 0.3 mm, 10 % of the mean diameter).
+    /// Verlet skin [m] of a particle at rest (default 0.3 mm, 10 % of the mean diameter).
     pub skin_m: f64,
+    /// DEM steps over which a particle's speed at a list rebuild sets its own skin (0: the
+    /// fixed skin `skin_m` for all; see [`super::neighbours::NeighbourList::skin_horizon_s`]).
+    pub skin_horizon_steps: u32,
     pub contact: ContactModelSpec,
     pub blowup: BlowupLimits,
 }
@@ -205,7 +210,10 @@ impl World {
             particles: Particles::default(),
             materials,
             walls,
-            nl: NeighbourList::new(config.skin_m),
+            nl: NeighbourList::new(
+                config.skin_m,
+                config.skin_horizon_steps as f64 * config.dt_s,
+            ),
             wall_hist: WallHistory::new(nw, 0),
             config,
             rng,
@@ -241,6 +249,12 @@ impl World {
         self.needs_rebuild = true;
         self.forces_valid = false;
         Ok(id)
+    }
+
+    /// Change the skin horizon (see [`DemConfig::skin_horizon_steps`]); the next rebuild uses it.
+    pub fn set_skin_horizon_steps(&mut self, steps: u32) {
+        self.config.skin_horizon_steps = steps;
+        self.nl.skin_horizon_s = steps as f64 * self.config.dt_s;
     }
 
     /// Mark the state as changed from outside (positions or velocities edited): forces and the
@@ -299,8 +313,8 @@ impl World {
         z
     }
 
-    /// Rebuild the list if flagged or if a particle moved more than skin/2 (`max_disp2`, from
-    /// the drift; `None`: measure it here).
+    /// Rebuild the list if flagged or if a particle moved more than half its skin (`max_disp2`,
+    /// weighted by the list's per-particle weights, from the drift; `None`: measure it here).
     fn ensure_list(&mut self, max_disp2: Option<f64>) -> Result<bool, String> {
         let half_skin = 0.5 * self.config.skin_m;
         let rebuild = self.needs_rebuild
@@ -369,8 +383,8 @@ impl World {
         let g = self.config.gravity_m_s2;
         let dom = self.config.domain;
         let n = self.particles.len();
-        let have_ref = self.nl.ref_pos.len() == n;
-        let ref_pos = &self.nl.ref_pos;
+        let have_ref = self.nl.ref_pos.len() == n && self.nl.disp_weight.len() == n;
+        let (ref_pos, disp_weight) = (&self.nl.ref_pos, &self.nl.disp_weight);
         let Particles {
             mass,
             inv_inertia,
@@ -392,7 +406,11 @@ impl World {
             .map(|(c, ((xc, vc), wc))| {
                 let b = c * CHUNK;
                 let e = b + xc.len();
-                let r = if have_ref { &ref_pos[b..e] } else { &[][..] };
+                let (r, wt) = if have_ref {
+                    (&ref_pos[b..e], &disp_weight[b..e])
+                } else {
+                    (&[][..], &[][..])
+                };
                 let k = KickParams { dt, h, g, dom };
                 k.kick_drift_chunk(
                     xc,
@@ -404,6 +422,7 @@ impl World {
                     &torque[b..e],
                     &f_ext[b..e],
                     r,
+                    wt,
                 )
             })
             .reduce(KickSummary::default, KickSummary::merge)

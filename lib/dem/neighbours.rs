@@ -10,6 +10,12 @@
 //! x) for memory locality; ids stay. The rebuild also marks, per particle, the walls it can
 //! reach before the next rebuild, so the kernel tests only those.
 //! Tangential history is carried across rebuilds by (id_lo, id_hi) lookup.
+//! Skins are per particle: a grain moving fast at a rebuild gets a wider one (see
+//! `skin_horizon_s`), so a few saltating grains no longer force the whole resting bed to be
+//! re-listed every few steps. A pair's cutoff is r_i + r_j + (s_i + s_j)/2 and each particle is
+//! held to half its own skin, so no pair can close the gap unlisted; a wide particle searches as
+//! many cells out as its cutoff reaches. The list's extent changes no force bit (pairs out of
+//! contact add +0.0), only the rebuild schedule.
 //! Cost per rebuild: O(N + cells of the particles' bounding box) for a compact bed; for particles
 //! spread thin (more than 8 cells per particle) sorted cell keys, O(N log N), O(N) memory.
 
@@ -85,8 +91,19 @@ impl WallHistory {
 /// The Verlet list and the per-pair contact state.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
-    /// Verlet skin [m]; the list is rebuilt once a particle moved more than skin/2.
+    /// Verlet skin [m] of a particle at rest; the list is rebuilt once a particle moved more
+    /// than half its own skin.
     pub skin_m: f64,
+    /// Time over which a particle's speed at the rebuild sets its skin [s]: a grain moving at
+    /// |v| gets 2 |v| horizon (at least `skin_m`, at most [`SKIN_CAP`] x `skin_m`), so at that
+    /// speed it reaches half its skin after `horizon`. 0: every particle has `skin_m`.
+    /// A few saltating grains then no longer set the rebuild rate of a whole resting bed.
+    pub skin_horizon_s: f64,
+    /// Per particle, its skin at the last rebuild [m] (array order).
+    pub skin: Vec<f64>,
+    /// Per particle, (skin_m / skin)^2: the drift compares weight x displacement^2 with
+    /// (skin_m / 2)^2, which holds each particle to half its own skin.
+    pub disp_weight: Vec<f64>,
     /// Pair members (array indices); `id[pair_a] < id[pair_b]`.
     pub pair_a: Vec<u32>,
     pub pair_b: Vec<u32>,
@@ -109,6 +126,8 @@ pub struct NeighbourList {
     /// Positions of the last rebuild of the run a checkpoint came from, in its array order: the
     /// next rebuild grids these instead of the current positions (see [`Self::restore_reference`]).
     restored_ref: Option<Vec<V3>>,
+    /// The skins of that rebuild (None: `skin_m` for all).
+    restored_skin: Option<Vec<f64>>,
     /// Number of rebuilds so far (diagnostic).
     pub rebuilds: u64,
     // Cell grid of the last rebuild.
@@ -118,6 +137,10 @@ pub struct NeighbourList {
     cell_map: rustc_hash::FxHashMap<u64, (u32, u32)>,
     /// Per search task, the partners it found (in owner order).
     chunk_pairs: Vec<Vec<u32>>,
+    /// Per search task, the pairs a wide-skinned particle found for a smaller-id owner
+    /// (owner, partner); then all of them, sorted.
+    chunk_extra: Vec<Vec<(u32, u32)>>,
+    extra: Vec<(u32, u32)>,
     /// `carry` rows of smaller id q: `carry_start[q]..carry_start[q + 1]`.
     carry_start: Vec<u32>,
     perm: Vec<u32>,
@@ -167,17 +190,27 @@ impl CellGrid {
 /// Particles per task of the pair search.
 const SEARCH_CHUNK: usize = 512;
 
+/// Largest per-particle skin, in units of the skin at rest. It bounds the wide search of the
+/// fastest grains (a few cells further) and their extra candidate pairs.
+pub const SKIN_CAP: f64 = 8.0;
+
 /// The read-only state of one rebuild's pair search.
 struct PairSearch<'a> {
     pos: &'a [V3],
     rad: &'a [f64],
     ids: &'a [u64],
+    /// Per-particle skins; `skin[j] > skin_base` marks a wide particle.
+    skins: &'a [f64],
     grid: CellGrid,
     dense: bool,
     cell_start: &'a [u32],
     cell_map: &'a rustc_hash::FxHashMap<u64, (u32, u32)>,
     domain: &'a Domain,
-    skin: f64,
+    skin_base: f64,
+    /// Cell edge [m] (>= 2 r_max + skin_base) and the largest radius and skin.
+    cell_m: f64,
+    r_max: f64,
+    s_max: f64,
 }
 
 impl PairSearch<'_> {
@@ -193,9 +226,11 @@ impl PairSearch<'_> {
         }
     }
 
-    /// Calls `f(j)` for every particle j of larger id within r_i + r_j + skin of particle i.
+    /// Calls `f(j)` for every particle j of larger id within r_i + r_j + skin of particle i,
+    /// both at rest skin (i is not wide). With `SKIP_WIDE`, wide partners are left to their own
+    /// search ([`Self::visit_wide`]).
     #[inline(always)]
-    fn visit(&self, i: usize, mut f: impl FnMut(usize)) {
+    fn visit<const SKIP_WIDE: bool>(&self, i: usize, mut f: impl FnMut(usize)) {
         let g = &self.grid;
         let (nx, ny, nz) = (g.nx, g.ny, g.nz);
         let p = self.pos[i];
@@ -217,16 +252,62 @@ impl PairSearch<'_> {
                 for &ky in &ys[..nys] {
                     let (cs0, cs1) = self.range(g.index(kx, ky, kz));
                     for j in cs0..cs1 {
-                        if self.ids[j] <= id_i {
+                        if self.ids[j] <= id_i || (SKIP_WIDE && self.skins[j] > self.skin_base) {
                             continue;
                         }
                         let q = self.pos[j];
                         let dx = p[0] - q[0];
                         let dy = self.domain.min_image_y(p[1] - q[1]);
                         let dz = p[2] - q[2];
-                        let cut = ri + self.rad[j] + self.skin;
+                        let cut = ri + self.rad[j] + self.skin_base;
                         if dx * dx + dy * dy + dz * dz < cut * cut {
                             f(j);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The pairs of a wide particle i: every j within r_i + r_j + (s_i + s_j)/2, searched as
+    /// many cells out as that reaches, except wide partners of smaller id (their own search
+    /// finds the pair). `own(j)` for partners of larger id (i owns the pair), `other(j)` for
+    /// those of smaller id (j owns it).
+    fn visit_wide(&self, i: usize, mut own: impl FnMut(usize), mut other: impl FnMut(usize)) {
+        let g = &self.grid;
+        let (nx, ny, nz) = (g.nx, g.ny, g.nz);
+        let p = self.pos[i];
+        let (ix, iy, iz) = g.coords(p);
+        let (id_i, ri, si) = (self.ids[i], self.rad[i], self.skins[i]);
+        let reach = ri + self.r_max + 0.5 * (si + self.s_max);
+        let l = ((reach / self.cell_m).ceil() as usize).max(1);
+        // In y the cells wrap: all of them once the stencil spans the period.
+        let (ny_visit, y0) = if 2 * l + 1 >= ny {
+            (ny, 0)
+        } else {
+            (2 * l + 1, iy + ny - l)
+        };
+        for kx in ix.saturating_sub(l)..(ix + l + 1).min(nx) {
+            for kz in iz.saturating_sub(l)..(iz + l + 1).min(nz) {
+                for dy in 0..ny_visit {
+                    let ky = (y0 + dy) % ny;
+                    let (cs0, cs1) = self.range(g.index(kx, ky, kz));
+                    for j in cs0..cs1 {
+                        let (id_j, sj) = (self.ids[j], self.skins[j]);
+                        if j == i || (sj > self.skin_base && id_j < id_i) {
+                            continue;
+                        }
+                        let q = self.pos[j];
+                        let dx = p[0] - q[0];
+                        let dy = self.domain.min_image_y(p[1] - q[1]);
+                        let dz = p[2] - q[2];
+                        let cut = ri + self.rad[j] + 0.5 * (si + sj);
+                        if dx * dx + dy * dy + dz * dz < cut * cut {
+                            if id_j > id_i {
+                                own(j);
+                            } else {
+                                other(j);
+                            }
                         }
                     }
                 }
@@ -236,9 +317,12 @@ impl PairSearch<'_> {
 }
 
 impl NeighbourList {
-    pub fn new(skin_m: f64) -> Self {
+    /// A list with skin `skin_m` at rest, widened for moving particles over `skin_horizon_s`
+    /// (0: a fixed skin).
+    pub fn new(skin_m: f64, skin_horizon_s: f64) -> Self {
         NeighbourList {
             skin_m,
+            skin_horizon_s,
             ..Default::default()
         }
     }
@@ -282,26 +366,29 @@ impl NeighbourList {
     /// identity, and the displacement trigger counts from the same origin: the resumed run
     /// rebuilds at the same steps, into the same order, as the uninterrupted one. Array order
     /// matters beyond the DEM: the coupling sums particles into cells in it.
-    /// `None` drops any reference an earlier import left.
-    pub fn restore_reference(&mut self, reference: Option<Vec<V3>>) {
+    /// `skin`: the per-particle skins of that rebuild (None: `skin_m` for all, as a list of
+    /// fixed skin had). `None` drops any reference an earlier import left.
+    pub fn restore_reference(&mut self, reference: Option<Vec<V3>>, skin: Option<Vec<f64>>) {
+        self.restored_skin = reference.as_ref().and(skin);
         self.restored_ref = reference;
     }
 
     /// Positions were edited from outside: grid the current ones at the next rebuild.
     pub fn forget_reference(&mut self) {
         self.restored_ref = None;
+        self.restored_skin = None;
     }
 
-    /// The positions the current list was built at (for the checkpoint): a restored reference
-    /// not yet used, else the last rebuild's unless the list is `stale` or awaits a rebuild;
-    /// None then (the next rebuild grids the current positions).
-    pub fn reference(&self, n: usize, stale: bool) -> Option<&[V3]> {
-        let r = match &self.restored_ref {
-            Some(r) => r,
+    /// The positions the current list was built at and the skins it was built with (for the
+    /// checkpoint): a restored reference not yet used, else the last rebuild's unless the list
+    /// is `stale` or awaits a rebuild; None then (the next rebuild grids the current positions).
+    pub fn reference(&self, n: usize, stale: bool) -> Option<(&[V3], Option<&[f64]>)> {
+        let (r, s) = match &self.restored_ref {
+            Some(r) => (r, self.restored_skin.as_deref()),
             None if stale || self.carry_preloaded => return None,
-            None => &self.ref_pos,
+            None => (&self.ref_pos, Some(&self.skin[..])),
         };
-        (r.len() == n).then_some(&r[..])
+        (r.len() == n && s.is_none_or(|s| s.len() == n)).then_some((&r[..], s))
     }
 
     /// Key the histories of touching pairs by particle id (before array indices change, e.g. by
@@ -309,6 +396,7 @@ impl NeighbourList {
     pub fn stash_history(&mut self, ids: &[u64]) {
         // The arrays are about to change (a removal), so a restored reference no longer applies.
         self.restored_ref = None;
+        self.restored_skin = None;
         if self.carry_preloaded {
             return;
         }
@@ -330,25 +418,41 @@ impl NeighbourList {
         self.reaction.clear();
     }
 
-    /// Largest squared displacement since the last rebuild (y by minimum image).
+    /// Largest squared displacement since the last rebuild (y by minimum image), each weighted
+    /// by [`Self::disp_weight`]: the list is good while this stays below (skin_m / 2)^2.
     pub fn max_displacement2(&self, pos: &[V3], domain: &Domain) -> f64 {
-        Self::max_displacement2_from(pos, &self.ref_pos, domain)
+        Self::max_displacement2_from(pos, &self.ref_pos, &self.disp_weight, domain)
     }
 
-    fn max_displacement2_from(pos: &[V3], reference: &[V3], domain: &Domain) -> f64 {
-        if reference.len() != pos.len() {
+    fn max_displacement2_from(
+        pos: &[V3],
+        reference: &[V3],
+        weight: &[f64],
+        domain: &Domain,
+    ) -> f64 {
+        if reference.len() != pos.len() || weight.len() != pos.len() {
             return f64::INFINITY;
         }
         pos.par_iter()
             .zip(reference.par_iter())
+            .zip(weight.par_iter())
             .with_min_len(1024)
-            .map(|(p, r)| {
+            .map(|((p, r), w)| {
                 let dx = p[0] - r[0];
                 let dy = domain.min_image_y(p[1] - r[1]);
                 let dz = p[2] - r[2];
-                dx * dx + dy * dy + dz * dz
+                w * (dx * dx + dy * dy + dz * dz)
             })
             .reduce(|| 0.0, f64::max)
+    }
+
+    /// The weights of `skin`: (skin_m / s)^2, exactly 1 at the rest skin.
+    fn weights_of(skin_m: f64, skin: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(skin.iter().map(|&s| {
+            let q = skin_m / s;
+            q * q
+        }));
     }
 
     /// Rebuild: permute particles (and wall history) into cell order, build the half list
@@ -362,12 +466,28 @@ impl NeighbourList {
         domain: &Domain,
     ) -> Result<(), String> {
         let n = parts.len();
-        // A reference is used only while it is one: the same particles, none farther than
-        // skin/2 from it (a checkpoint from another writer may carry anything).
-        let half_skin = 0.5 * self.skin_m;
+        let base = self.skin_m;
+        let w = domain.span_m;
+        let r_max = parts.radius.iter().copied().fold(0.0, f64::max);
+        // No skin may take a pair's cutoff past half the span (the minimum image).
+        let skin_cap = (SKIN_CAP * base).min(0.5 * w - 2.0 * r_max).max(base);
+        // A reference is used only while it is one: the same particles, skins of the allowed
+        // range, none farther than half its skin from it (a checkpoint from another writer may
+        // carry anything).
+        let half_skin = 0.5 * base;
+        let restored_skin = self.restored_skin.take();
         let mut at = self.restored_ref.take().filter(|r| {
+            let skin_ok = restored_skin
+                .as_ref()
+                .is_none_or(|s| s.len() == n && s.iter().all(|&x| x >= base && x <= skin_cap));
+            let mut wt = Vec::new();
+            match &restored_skin {
+                Some(s) if skin_ok => Self::weights_of(base, s, &mut wt),
+                _ => wt.resize(n, 1.0),
+            }
             r.len() == n
-                && Self::max_displacement2_from(&parts.pos, r, domain) <= half_skin * half_skin
+                && skin_ok
+                && Self::max_displacement2_from(&parts.pos, r, &wt, domain) <= half_skin * half_skin
         });
         // 1. Keep the histories of touching pairs (ids survive the permutation).
         self.stash_history(&parts.id);
@@ -386,16 +506,16 @@ impl NeighbourList {
             self.b_pairs.clear();
             self.wall_reach.clear();
             self.ref_pos.clear();
+            self.skin.clear();
+            self.disp_weight.clear();
             return Ok(());
         }
 
         // 2. Grid over the particles' bounding box in x-z, the whole span in y.
-        let mut r_max: f64 = 0.0;
         let (mut x_lo, mut x_hi, mut z_lo, mut z_hi) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         let grid_pos: &[V3] = at.as_deref().unwrap_or(&parts.pos);
         for i in 0..n {
             let p = grid_pos[i];
-            r_max = r_max.max(parts.radius[i]);
             x_lo = x_lo.min(p[0]);
             x_hi = x_hi.max(p[0]);
             z_lo = z_lo.min(p[2]);
@@ -404,8 +524,7 @@ impl NeighbourList {
         if !(x_lo.is_finite() && x_hi.is_finite() && z_lo.is_finite() && z_hi.is_finite()) {
             return Err("neighbour rebuild: particle position not finite".into());
         }
-        let cs = 2.0 * r_max + self.skin_m;
-        let w = domain.span_m;
+        let cs = 2.0 * r_max + base;
         if w < 2.0 * cs {
             return Err(format!(
                 "span W = {w} m is smaller than twice the neighbour cutoff {cs} m \
@@ -489,42 +608,115 @@ impl NeighbourList {
             a.copy_from_slice(&self.scratch.v3);
         }
 
+        // 3b. Each particle's skin, in the new order: the restored ones with a reference, else
+        // from its speed now (see `skin_horizon_s`). NaN speeds get the rest skin (the blow-up
+        // monitors report them).
+        self.skin.clear();
+        match (&at, &restored_skin) {
+            (Some(_), Some(rs)) => self.skin.extend(self.perm.iter().map(|&k| rs[k as usize])),
+            (None, _) if self.skin_horizon_s > 0.0 => {
+                let two_h = 2.0 * self.skin_horizon_s;
+                self.skin.extend(parts.vel.iter().map(|v| {
+                    let s = two_h * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                    if s > base {
+                        s.min(skin_cap)
+                    } else {
+                        base
+                    }
+                }));
+            }
+            _ => self.skin.resize(n, base),
+        }
+        let s_max = self.skin.iter().copied().fold(base, f64::max);
+        let any_wide = s_max > base;
+
         // 4. The pairs each particle owns (it has the smaller id), sorted by partner id: one
         // search pass into per-chunk buffers (kept across rebuilds), then concatenated in
-        // particle order, so the list does not depend on the thread count.
+        // particle order, so the list does not depend on the thread count. A wide particle
+        // finds all its pairs itself; those a smaller-id particle owns are merged in after.
         let pos = at.as_deref().unwrap_or(&parts.pos);
-        let (ids, rad, skin) = (&parts.id, &parts.radius, self.skin_m);
+        let (ids, rad, skins) = (&parts.id, &parts.radius, &self.skin);
         let search = PairSearch {
             pos,
             rad,
             ids,
+            skins,
             grid,
             dense,
             cell_start: &self.cell_start,
             cell_map: &self.cell_map,
             domain,
-            skin,
+            skin_base: base,
+            cell_m: cs,
+            r_max,
+            s_max,
         };
         let n_chunks = n.div_ceil(SEARCH_CHUNK);
         if self.chunk_pairs.len() < n_chunks {
             self.chunk_pairs.resize_with(n_chunks, Vec::new);
         }
+        if self.chunk_extra.len() < n_chunks {
+            self.chunk_extra.resize_with(n_chunks, Vec::new);
+        }
         self.counts.clear();
         self.counts.resize(n, 0);
         self.chunk_pairs[..n_chunks]
             .par_iter_mut()
+            .zip(self.chunk_extra[..n_chunks].par_iter_mut())
             .zip(self.counts.par_chunks_mut(SEARCH_CHUNK))
             .enumerate()
-            .for_each(|(c, (buf, counts))| {
+            .for_each(|(c, ((buf, xbuf), counts))| {
                 buf.clear();
+                xbuf.clear();
                 for (o, count) in counts.iter_mut().enumerate() {
                     let i = c * SEARCH_CHUNK + o;
                     let s = buf.len();
-                    search.visit(i, |j| buf.push(j as u32));
+                    if !any_wide {
+                        search.visit::<false>(i, |j| buf.push(j as u32));
+                    } else if skins[i] > base {
+                        search.visit_wide(
+                            i,
+                            |j| buf.push(j as u32),
+                            |j| xbuf.push((j as u32, i as u32)),
+                        );
+                    } else {
+                        search.visit::<true>(i, |j| buf.push(j as u32));
+                    }
                     buf[s..].sort_unstable_by_key(|&j| ids[j as usize]);
                     *count = (buf.len() - s) as u32;
                 }
             });
+        self.extra.clear();
+        for xb in &self.chunk_extra[..n_chunks] {
+            self.extra.extend_from_slice(xb);
+        }
+        self.extra
+            .sort_unstable_by_key(|&(a, b)| (a, ids[b as usize]));
+        self.pair_b.clear();
+        if self.extra.is_empty() {
+            for buf in &self.chunk_pairs[..n_chunks] {
+                self.pair_b.extend_from_slice(buf);
+            }
+        } else {
+            let mut k = 0;
+            for (c, buf) in self.chunk_pairs[..n_chunks].iter().enumerate() {
+                let mut off = 0;
+                for i in c * SEARCH_CHUNK..((c + 1) * SEARCH_CHUNK).min(n) {
+                    let (s, cnt) = (self.pair_b.len(), self.counts[i] as usize);
+                    self.pair_b.extend_from_slice(&buf[off..off + cnt]);
+                    off += cnt;
+                    let k0 = k;
+                    while k < self.extra.len() && self.extra[k].0 as usize == i {
+                        self.pair_b.push(self.extra[k].1);
+                        k += 1;
+                    }
+                    if k > k0 {
+                        self.pair_b[s..].sort_unstable_by_key(|&j| ids[j as usize]);
+                        self.counts[i] = (self.pair_b.len() - s) as u32;
+                    }
+                }
+            }
+        }
         self.own_start.clear();
         self.own_start.push(0);
         let mut acc: u64 = 0;
@@ -538,10 +730,6 @@ impl NeighbourList {
             ));
         }
         let np = acc as usize;
-        self.pair_b.clear();
-        for buf in &self.chunk_pairs[..n_chunks] {
-            self.pair_b.extend_from_slice(buf);
-        }
         self.pair_a.clear();
         for (i, &c) in self.counts.iter().enumerate() {
             self.pair_a
@@ -629,9 +817,10 @@ impl NeighbourList {
             });
         }
 
-        // 7. Walls within reach until the next rebuild: a particle moves at most skin/2 before
-        // it, so a full skin of margin is safe; a wall touched now is always kept.
+        // 7. Walls within reach until the next rebuild: a particle moves at most half its skin
+        // before it, so a full skin of margin is safe; a wall touched now is always kept.
         let nw = wh.n_walls;
+        let skins = &self.skin;
         self.wall_reach.clear();
         self.wall_reach.resize(n, 0);
         self.wall_reach
@@ -644,7 +833,7 @@ impl NeighbourList {
                     if q >= 64 {
                         break;
                     }
-                    if wall.may_touch(pos[i], rad[i] + skin) || wh.touching[i * nw + q] {
+                    if wall.may_touch(pos[i], rad[i] + skins[i]) || wh.touching[i * nw + q] {
                         bits |= 1 << q;
                     }
                 }
@@ -653,6 +842,7 @@ impl NeighbourList {
 
         self.ref_pos.clear();
         self.ref_pos.extend_from_slice(pos);
+        Self::weights_of(base, &self.skin, &mut self.disp_weight);
         Ok(())
     }
 }

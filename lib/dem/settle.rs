@@ -294,6 +294,7 @@ pub fn boxed_bed(
             span_m,
         },
         skin_m: 0.1 * d.mean_m,
+        skin_horizon_steps: 0,
         contact,
         blowup: BlowupLimits::default(),
     };

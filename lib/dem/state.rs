@@ -48,6 +48,8 @@ pub struct DemState {
     /// Positions at the neighbour list's last rebuild, in array order (None if a rebuild is due
     /// anyway). With it an import resumes the rebuild schedule and array order exactly.
     pub neighbour_reference: Option<Vec<V3>>,
+    /// The per-particle skins of that rebuild [m] (None: the configured skin for all).
+    pub neighbour_reference_skin: Option<Vec<f64>>,
 }
 
 impl World {
@@ -87,6 +89,7 @@ impl World {
                 }
             }
         }
+        let reference = self.nl.reference(self.particles.len(), self.needs_rebuild);
         DemState {
             particles: self.particles.clone(),
             pair_contacts: pc,
@@ -97,10 +100,8 @@ impl World {
             removed: self.removed,
             forces_valid: self.forces_valid,
             ke_monitor: self.ke,
-            neighbour_reference: self
-                .nl
-                .reference(self.particles.len(), self.needs_rebuild)
-                .map(<[V3]>::to_vec),
+            neighbour_reference: reference.map(|(r, _)| r.to_vec()),
+            neighbour_reference_skin: reference.and_then(|(_, s)| s).map(<[f64]>::to_vec),
         }
     }
 
@@ -191,8 +192,22 @@ impl World {
                 ));
             }
         }
+        if let Some(sk) = &s.neighbour_reference_skin {
+            if s.neighbour_reference.is_none() {
+                return Err("neighbour reference skins given without reference positions".into());
+            }
+            if sk.len() != n {
+                return Err(format!(
+                    "neighbour reference skins have {} rows, ids have {n}",
+                    sk.len()
+                ));
+            }
+        }
         self.nl.preload_history(&pc.id_i, &pc.id_j, &pc.disp);
-        self.nl.restore_reference(s.neighbour_reference.clone());
+        self.nl.restore_reference(
+            s.neighbour_reference.clone(),
+            s.neighbour_reference_skin.clone(),
+        );
         self.rng = super::rng::DemRng::import(&s.rng);
         self.step = s.step;
         self.time_s = s.time_s;

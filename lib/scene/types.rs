@@ -171,6 +171,16 @@ pub struct Dem {
     /// steps at settling speeds while keeping the list short.
     #[serde(default = "d::skin_fraction")]
     pub skin_fraction: f64,
+    /// DEM steps over which a grain's speed at a neighbour-list rebuild sets its own skin [-]:
+    /// 2 |v| x steps x dt, at least the skin above, at most 8 times it. Default 32: saltating
+    /// grains no longer set the rebuild rate of the resting bed. 0: one fixed skin. A cost
+    /// setting only (contacts are found exactly either way); left out of the written scene at
+    /// the default, so fingerprints of older scenes are unchanged.
+    #[serde(
+        default = "d::skin_horizon_steps",
+        skip_serializing_if = "d::is_default_skin_horizon"
+    )]
+    pub skin_horizon_steps: u32,
     /// Coarse-graining factor l [-], >= 1: each simulated grain is a parcel of diameter l d
     /// standing for l^3 real grains of diameter d (`crate::dem::coarse_grain` states the scaling
     /// of the contact, cohesion and drag laws). Default 1: every grain simulated. Left out of the
@@ -337,6 +347,12 @@ pub(crate) mod d {
     }
     pub fn coarse_grain_factor() -> f64 {
         1.0
+    }
+    pub fn skin_horizon_steps() -> u32 {
+        32
+    }
+    pub fn is_default_skin_horizon(n: &u32) -> bool {
+        *n == skin_horizon_steps()
     }
     pub fn is_unit_factor(l: &f64) -> bool {
         *l == 1.0

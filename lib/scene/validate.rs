@@ -201,6 +201,12 @@ pub(super) fn check(s: &Scene, file: &Path) -> Result<(), SceneError> {
         dm.skin_fraction > 0.0 && dm.skin_fraction <= 1.0,
         "must lie in (0, 1] of the mean diameter",
     )?;
+    c.range(
+        "dem.skin_horizon_steps",
+        dm.skin_horizon_steps as f64,
+        dm.skin_horizon_steps <= 100_000,
+        "must lie in 0..=100000 DEM steps",
+    )?;
 
     let st = &s.settle;
     let step = g.higher_roof_height_m - g.lower_roof_height_m;

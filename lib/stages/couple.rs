@@ -904,7 +904,7 @@ pub struct CoupleSummary {
     pub dt: TimeStep,
     pub n_sub: u32,
     /// DEM steps taken and neighbour-list rebuilds made by this invocation (a rebuild is due
-    /// when any particle moved half the skin, so fast airborne grains set the rate).
+    /// when any particle moved half its own skin, `dem.skin_horizon_steps`).
     pub dem_steps: u64,
     pub neighbour_rebuilds: u64,
 }

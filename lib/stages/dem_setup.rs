@@ -207,6 +207,7 @@ pub fn empty_world(
             span_m: grid.span_m,
         },
         skin_m: s.dem.skin_fraction * diameters(s).mean_m,
+        skin_horizon_steps: s.dem.skin_horizon_steps,
         contact,
         blowup: blowup_limits(s),
     };

@@ -1,0 +1,269 @@
+//! The neighbour list with per-particle skins: every touching pair is listed until the
+//! displacement trigger fires (brute force over all pairs), the list keeps its layout, and a DEM
+//! run with speed-scaled skins rebuilds less often with the same bits as one with a fixed skin.
+
+use rand::Rng;
+use snowdrift::dem::contact::ContactModelSpec;
+use snowdrift::dem::neighbours::{NeighbourList, WallHistory};
+use snowdrift::dem::settle::boxed_bed;
+use snowdrift::dem::{DemRng, Domain, Particles, World};
+
+fn pool(n: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .unwrap()
+}
+
+const SKIN: f64 = 0.6e-3;
+const DT: f64 = 4e-6;
+
+fn domain() -> Domain {
+    Domain {
+        x_min: -0.1,
+        x_max: 0.3,
+        z_min: -0.1,
+        z_max: 0.3,
+        span_m: 0.02,
+    }
+}
+
+/// A loose cloud of grains: most creep (0.01 m/s), one in six flies at up to 12 m/s.
+fn cloud(n: usize, seed: u64) -> Particles {
+    let mut rng = DemRng::new(seed, 0);
+    let mut p = Particles::default();
+    for _ in 0..n {
+        let r = 1.2e-3 + 0.8e-3 * rng.rng.random::<f64>();
+        let pos = [
+            0.06 * rng.rng.random::<f64>(),
+            0.02 * rng.rng.random::<f64>(),
+            0.03 * rng.rng.random::<f64>(),
+        ];
+        p.push(pos, r, 917.0, 0);
+    }
+    for i in 0..n {
+        let fast = rng.rng.random::<f64>() < 1.0 / 6.0;
+        let speed = if fast {
+            12.0 * rng.rng.random::<f64>()
+        } else {
+            0.01
+        };
+        let dir: [f64; 3] = std::array::from_fn(|_| rng.rng.random::<f64>() - 0.5);
+        let norm = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt();
+        p.vel[i] = std::array::from_fn(|c| speed * dir[c] / norm);
+    }
+    p
+}
+
+/// All pairs closer than r_i + r_j + margin, by id, by brute force (y by minimum image).
+fn touching(p: &Particles, dom: &Domain, margin: f64) -> Vec<(u64, u64)> {
+    let mut out = Vec::new();
+    for i in 0..p.len() {
+        for j in i + 1..p.len() {
+            let (a, b) = (p.pos[i], p.pos[j]);
+            let dy = dom.min_image_y(a[1] - b[1]);
+            let d2 = (a[0] - b[0]).powi(2) + dy * dy + (a[2] - b[2]).powi(2);
+            let cut = p.radius[i] + p.radius[j] + margin;
+            if d2 < cut * cut {
+                out.push((p.id[i].min(p.id[j]), p.id[i].max(p.id[j])));
+            }
+        }
+    }
+    out
+}
+
+/// The list's pairs by id, after checking its layout: owner id below partner id, each owner's
+/// partners in increasing id, each pair once, and the b side's index in increasing owner id.
+fn listed(nl: &NeighbourList, p: &Particles) -> std::collections::HashSet<(u64, u64)> {
+    let n = p.len();
+    assert_eq!(nl.own_start.len(), n + 1);
+    let mut set = std::collections::HashSet::new();
+    for i in 0..n {
+        let (s, e) = (nl.own_start[i] as usize, nl.own_start[i + 1] as usize);
+        for k in s..e {
+            assert_eq!(nl.pair_a[k] as usize, i);
+            let (ia, ib) = (p.id[i], p.id[nl.pair_b[k] as usize]);
+            assert!(ia < ib, "pair ({ia}, {ib}) owned by the larger id");
+            if k > s {
+                assert!(
+                    p.id[nl.pair_b[k - 1] as usize] < ib,
+                    "owner {ia}: partners out of order"
+                );
+            }
+            assert!(set.insert((ia, ib)), "pair ({ia}, {ib}) listed twice");
+        }
+        let bs = &nl.b_pairs[nl.b_start[i] as usize..nl.b_start[i + 1] as usize];
+        for w in bs.windows(2) {
+            assert!(
+                p.id[nl.pair_a[w[0] as usize] as usize] < p.id[nl.pair_a[w[1] as usize] as usize]
+            );
+        }
+        for &k in bs {
+            assert_eq!(nl.pair_b[k as usize] as usize, i);
+        }
+    }
+    set
+}
+
+/// Drift the cloud at constant velocity, rebuilding when the weighted trigger fires; at every
+/// step every touching pair must be listed. Returns (rebuilds, wide particles at the last
+/// rebuild, listed pairs summed over rebuilds).
+fn drift(horizon_steps: u32, steps: usize) -> (u64, usize, usize) {
+    let dom = domain();
+    let mut p = cloud(1500, 7);
+    let mut nl = NeighbourList::new(SKIN, horizon_steps as f64 * DT);
+    let mut wh = WallHistory::new(1, p.len());
+    let mut pairs = 0;
+    let mut wide = 0;
+    for step in 0..=steps {
+        let half = 0.5 * SKIN;
+        if step == 0 || nl.max_displacement2(&p.pos, &dom) > half * half {
+            nl.rebuild(&mut p, &mut wh, &[], &dom).unwrap();
+            pairs += nl.n_pairs();
+            wide = nl.skin.iter().filter(|&&s| s > SKIN).count();
+            // Skins follow the speed: 2 |v| horizon, within [skin, 8 skin].
+            for i in 0..p.len() {
+                let v = p.vel[i];
+                let want = (2.0
+                    * horizon_steps as f64
+                    * DT
+                    * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+                .clamp(SKIN, 8.0 * SKIN);
+                assert!(
+                    (nl.skin[i] - want).abs() <= 1e-12 * want,
+                    "skin of particle {i}"
+                );
+            }
+            // The list is exactly the pairs within r_i + r_j + (s_i + s_j) / 2.
+            let mut want = std::collections::HashSet::new();
+            for i in 0..p.len() {
+                for j in i + 1..p.len() {
+                    let (a, b) = (p.pos[i], p.pos[j]);
+                    let dy = dom.min_image_y(a[1] - b[1]);
+                    let d2 = (a[0] - b[0]).powi(2) + dy * dy + (a[2] - b[2]).powi(2);
+                    let cut = p.radius[i] + p.radius[j] + 0.5 * (nl.skin[i] + nl.skin[j]);
+                    if d2 < cut * cut {
+                        want.insert((p.id[i].min(p.id[j]), p.id[i].max(p.id[j])));
+                    }
+                }
+            }
+            assert!(
+                listed(&nl, &p) == want,
+                "step {step}: the list is not the pairs within reach"
+            );
+        }
+        let set = listed(&nl, &p);
+        for pair in touching(&p, &dom, 0.0) {
+            assert!(
+                set.contains(&pair),
+                "step {step}: touching pair {pair:?} not listed"
+            );
+        }
+        for i in 0..p.len() {
+            for c in 0..3 {
+                p.pos[i][c] += DT * p.vel[i][c];
+            }
+            p.pos[i][1] = dom.wrap_y(p.pos[i][1]);
+        }
+    }
+    (nl.rebuilds, wide, pairs)
+}
+
+#[test]
+fn speed_scaled_skins_list_every_touching_pair_until_the_trigger() {
+    let steps = 120;
+    let (fixed, w0, pairs0) = pool(2).install(|| drift(0, steps));
+    let (scaled, w1, pairs1) = pool(2).install(|| drift(32, steps));
+    println!(
+        "{steps} steps, 1500 grains (a sixth at up to 12 m/s): fixed skin {fixed} rebuilds \
+         ({} pairs per rebuild), speed-scaled {scaled} ({} per rebuild, {w1} wide grains)",
+        pairs0 / fixed as usize,
+        pairs1 / scaled as usize
+    );
+    assert_eq!(w0, 0);
+    assert!(w1 > 100, "{w1} wide grains");
+    // The fastest grain covers half the fixed skin in ~6 steps, half of its own in ~32.
+    assert!(fixed >= 15, "fixed skin: {fixed} rebuilds");
+    assert!(
+        scaled * 3 <= fixed,
+        "speed-scaled: {scaled} rebuilds against {fixed}"
+    );
+}
+
+#[test]
+fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
+    // A settled box, then a few grains thrown over it and into it: they collide with the bed
+    // and the walls while the list carries wide skins.
+    let make = || boxed_bed(1500, 0.04, 0.011, 0.3, ContactModelSpec::default(), 12).unwrap();
+    let mut base = make();
+    pool(2).install(|| base.run(600).unwrap());
+    let n = base.particles.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| base.particles.pos[b][2].total_cmp(&base.particles.pos[a][2]));
+    for (k, &i) in order.iter().take(40).enumerate() {
+        let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+        base.particles.vel[i] = [1.5 * s, 0.3, -0.6];
+    }
+    base.invalidate();
+    let state = base.export_state();
+    let world = |steps: u32| {
+        let mut w = make();
+        w.import_state(&state).unwrap();
+        w.set_skin_horizon_steps(steps);
+        w
+    };
+    let total = 500;
+    let mut fixed = world(0);
+    pool(2).install(|| fixed.run(total).unwrap());
+    let mut scaled = world(32);
+    pool(2).install(|| scaled.run(total).unwrap());
+    // Resumed: exported mid-run, continued in a fresh world on one thread.
+    let mut first = world(32);
+    pool(2).install(|| first.run(230).unwrap());
+    let mid = first.export_state();
+    assert!(mid.neighbour_reference_skin.is_some());
+    let mut second = make();
+    second.set_skin_horizon_steps(32);
+    second.import_state(&mid).unwrap();
+    pool(1).install(|| second.run(total - 230).unwrap());
+
+    let bits = |w: &World| {
+        let p = &w.particles;
+        let mut v: Vec<(u64, Vec<u64>)> = (0..p.len())
+            .map(|i| {
+                let b = [p.pos[i], p.vel[i], p.omega[i], p.force[i]]
+                    .iter()
+                    .flat_map(|x| x.iter().map(|c| c.to_bits()))
+                    .collect();
+                (p.id[i], b)
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let (rf, rs) = (fixed.neighbour_rebuilds(), scaled.neighbour_rebuilds());
+    let (pp, _) = scaled.contact_counts();
+    println!(
+        "{total} steps after throwing 40 grains at 1.6 m/s: rebuilds fixed {rf}, speed-scaled {rs}; \
+         {pp} pair contacts; same bits {}; resumed run same bits {}, same order {}",
+        bits(&fixed) == bits(&scaled),
+        bits(&second) == bits(&scaled),
+        second.particles.id == scaled.particles.id
+    );
+    // Forces sum in id order and a listed pair out of contact adds +0.0: the list's extent
+    // changes no bit, only how often it is rebuilt.
+    assert!(
+        bits(&fixed) == bits(&scaled),
+        "speed-scaled skins changed the trajectories"
+    );
+    assert!(rs * 2 <= rf, "speed-scaled: {rs} rebuilds against {rf}");
+    assert!(bits(&second) == bits(&scaled), "resumed run differs");
+    assert!(
+        second.particles.id == scaled.particles.id,
+        "array order differs after the restart"
+    );
+    // The resumed run repeats the exporter's last rebuild once at most, then keeps its schedule.
+    let extra =
+        first.neighbour_rebuilds() + second.neighbour_rebuilds() - scaled.neighbour_rebuilds();
+    assert!(extra <= 1, "{extra} extra rebuilds after the restart");
+}

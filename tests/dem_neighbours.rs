@@ -18,25 +18,26 @@ fn pool(n: usize) -> rayon::ThreadPool {
 const SKIN: f64 = 0.6e-3;
 const DT: f64 = 4e-6;
 
-fn domain() -> Domain {
+fn domain(span_m: f64) -> Domain {
     Domain {
         x_min: -0.1,
         x_max: 0.3,
         z_min: -0.1,
         z_max: 0.3,
-        span_m: 0.02,
+        span_m,
     }
 }
 
-/// A loose cloud of grains: most creep (0.01 m/s), one in six flies at up to 12 m/s.
-fn cloud(n: usize, seed: u64) -> Particles {
+/// A loose cloud of grains (r 1.2-2 mm) over 12 cm^2 / span x span x 3 cm: most creep (0.01 m/s), one in
+/// six flies at up to 12 m/s.
+fn cloud(n: usize, span_m: f64, seed: u64) -> Particles {
     let mut rng = DemRng::new(seed, 0);
     let mut p = Particles::default();
     for _ in 0..n {
         let r = 1.2e-3 + 0.8e-3 * rng.rng.random::<f64>();
         let pos = [
-            0.06 * rng.rng.random::<f64>(),
-            0.02 * rng.rng.random::<f64>(),
+            (1.2e-3 / span_m) * rng.rng.random::<f64>(),
+            span_m * rng.rng.random::<f64>(),
             0.03 * rng.rng.random::<f64>(),
         ];
         p.push(pos, r, 917.0, 0);
@@ -108,9 +109,12 @@ fn listed(nl: &NeighbourList, p: &Particles) -> std::collections::HashSet<(u64, 
 /// Drift the cloud at constant velocity, rebuilding when the weighted trigger fires; at every
 /// step every touching pair must be listed. Returns (rebuilds, wide particles at the last
 /// rebuild, listed pairs summed over rebuilds).
-fn drift(horizon_steps: u32, steps: usize) -> (u64, usize, usize) {
-    let dom = domain();
-    let mut p = cloud(1500, 7);
+fn drift(horizon_steps: u32, steps: usize, span_m: f64) -> (u64, usize, usize) {
+    let dom = domain(span_m);
+    let mut p = cloud(1500, span_m, 7);
+    // The cap: 8 rest skins, or less where a cutoff would pass half the span.
+    let r_max = p.radius.iter().copied().fold(0.0, f64::max);
+    let cap = (8.0 * SKIN).min(0.5 * span_m - 2.0 * r_max);
     let mut nl = NeighbourList::new(SKIN, horizon_steps as f64 * DT);
     let mut wh = WallHistory::new(1, p.len());
     let mut pairs = 0;
@@ -121,14 +125,14 @@ fn drift(horizon_steps: u32, steps: usize) -> (u64, usize, usize) {
             nl.rebuild(&mut p, &mut wh, &[], &dom).unwrap();
             pairs += nl.n_pairs();
             wide = nl.skin.iter().filter(|&&s| s > SKIN).count();
-            // Skins follow the speed: 2 |v| horizon, within [skin, 8 skin].
+            // Skins follow the speed: 2 |v| horizon, within [skin, cap].
             for i in 0..p.len() {
                 let v = p.vel[i];
                 let want = (2.0
                     * horizon_steps as f64
                     * DT
                     * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
-                .clamp(SKIN, 8.0 * SKIN);
+                .clamp(SKIN, cap);
                 assert!(
                     (nl.skin[i] - want).abs() <= 1e-12 * want,
                     "skin of particle {i}"
@@ -172,22 +176,27 @@ fn drift(horizon_steps: u32, steps: usize) -> (u64, usize, usize) {
 #[test]
 fn speed_scaled_skins_list_every_touching_pair_until_the_trigger() {
     let steps = 120;
-    let (fixed, w0, pairs0) = pool(2).install(|| drift(0, steps));
-    let (scaled, w1, pairs1) = pool(2).install(|| drift(32, steps));
-    println!(
-        "{steps} steps, 1500 grains (a sixth at up to 12 m/s): fixed skin {fixed} rebuilds \
-         ({} pairs per rebuild), speed-scaled {scaled} ({} per rebuild, {w1} wide grains)",
-        pairs0 / fixed as usize,
-        pairs1 / scaled as usize
-    );
-    assert_eq!(w0, 0);
-    assert!(w1 > 100, "{w1} wide grains");
-    // The fastest grain covers half the fixed skin in ~6 steps, half of its own in ~32.
-    assert!(fixed >= 15, "fixed skin: {fixed} rebuilds");
-    assert!(
-        scaled * 3 <= fixed,
-        "speed-scaled: {scaled} rebuilds against {fixed}"
-    );
+    // Spans of 4 cells (a wide grain's stencil covers all of y), 13 (the stencil wraps) and
+    // 2 (the span, not 8 rest skins, caps the skin).
+    for (span, min_ratio) in [(0.02, 3), (0.06, 3), (0.011, 2)] {
+        let (fixed, w0, pairs0) = pool(2).install(|| drift(0, steps, span));
+        let (scaled, w1, pairs1) = pool(2).install(|| drift(32, steps, span));
+        println!(
+            "span {span} m, {steps} steps, 1500 grains (a sixth at up to 12 m/s): fixed skin \
+             {fixed} rebuilds ({} pairs per rebuild), speed-scaled {scaled} ({} per rebuild, \
+             {w1} wide grains)",
+            pairs0 / fixed as usize,
+            pairs1 / scaled as usize
+        );
+        assert_eq!(w0, 0);
+        assert!(w1 > 100, "{w1} wide grains");
+        // The fastest grain covers half the fixed skin in ~6 steps, half of its own in ~32.
+        assert!(fixed >= 15, "fixed skin: {fixed} rebuilds");
+        assert!(
+            scaled * min_ratio <= fixed,
+            "speed-scaled: {scaled} rebuilds against {fixed}"
+        );
+    }
 }
 
 #[test]
@@ -209,7 +218,7 @@ fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
     let world = |steps: u32| {
         let mut w = make();
         w.import_state(&state).unwrap();
-        w.set_skin_horizon_steps(steps);
+        w.config.skin_horizon_steps = steps;
         w
     };
     let total = 500;
@@ -217,15 +226,31 @@ fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
     pool(2).install(|| fixed.run(total).unwrap());
     let mut scaled = world(32);
     pool(2).install(|| scaled.run(total).unwrap());
+    let mut scaled1 = world(32);
+    pool(1).install(|| scaled1.run(total).unwrap());
     // Resumed: exported mid-run, continued in a fresh world on one thread.
     let mut first = world(32);
     pool(2).install(|| first.run(230).unwrap());
     let mid = first.export_state();
     assert!(mid.neighbour_reference_skin.is_some());
     let mut second = make();
-    second.set_skin_horizon_steps(32);
+    second.config.skin_horizon_steps = 32;
     second.import_state(&mid).unwrap();
     pool(1).install(|| second.run(total - 230).unwrap());
+    // A checkpoint of the older code (reference without skins) and one of another writer
+    // (skins beyond the cap): the reference is used at the rest skin or dropped, the schedule
+    // changes, the bits do not.
+    let resume = |skin: Option<Vec<f64>>| {
+        let mut st = mid.clone();
+        st.neighbour_reference_skin = skin;
+        let mut w = make();
+        w.config.skin_horizon_steps = 32;
+        w.import_state(&st).unwrap();
+        pool(2).install(|| w.run(total - 230).unwrap());
+        w
+    };
+    let legacy = resume(None);
+    let foreign = resume(Some(vec![1.0; mid.particles.len()]));
 
     let bits = |w: &World| {
         let p = &w.particles;
@@ -245,8 +270,9 @@ fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
     let (pp, _) = scaled.contact_counts();
     println!(
         "{total} steps after throwing 40 grains at 1.6 m/s: rebuilds fixed {rf}, speed-scaled {rs}; \
-         {pp} pair contacts; same bits {}; resumed run same bits {}, same order {}",
+         {pp} pair contacts; same bits {} (1 thread: {}); resumed run same bits {}, same order {}",
         bits(&fixed) == bits(&scaled),
+        bits(&scaled1) == bits(&scaled),
         bits(&second) == bits(&scaled),
         second.particles.id == scaled.particles.id
     );
@@ -258,6 +284,19 @@ fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
     );
     assert!(rs * 2 <= rf, "speed-scaled: {rs} rebuilds against {rf}");
     assert!(bits(&second) == bits(&scaled), "resumed run differs");
+    assert!(bits(&scaled1) == bits(&scaled), "1 and 2 threads differ");
+    assert!(
+        scaled1.particles.id == scaled.particles.id,
+        "array order differs between 1 and 2 threads"
+    );
+    assert!(
+        bits(&legacy) == bits(&scaled),
+        "resumed from a reference without skins: differs"
+    );
+    assert!(
+        bits(&foreign) == bits(&scaled),
+        "resumed from skins beyond the cap: differs"
+    );
     assert!(
         second.particles.id == scaled.particles.id,
         "array order differs after the restart"

@@ -44,7 +44,8 @@ struct KickParams {
 impl KickParams {
     avx2_dispatch! {
         /// Opening half kick and drift of one chunk, with its monitors (`ref_pos` empty: no list
-        /// yet, the displacement is infinite; `disp_weight`: the list's per-particle weights).
+        /// yet, the displacement is infinite; `disp_weight`: the list's per-particle weights,
+        /// empty when all are 1).
         fn kick_drift_chunk / kick_drift_avx2 => kick_drift_impl(
             &self,
             x: &mut [V3],
@@ -107,6 +108,13 @@ impl KickParams {
                 let dy = dom.min_image_y(xi[1] - r[1]);
                 let dz = xi[2] - r[2];
                 s.max_disp2 = s.max_disp2.max(wt * (dx * dx + dy * dy + dz * dz));
+            }
+        } else if ref_pos.len() == n {
+            for (xi, r) in x.iter().zip(ref_pos) {
+                let dx = xi[0] - r[0];
+                let dy = dom.min_image_y(xi[1] - r[1]);
+                let dz = xi[2] - r[2];
+                s.max_disp2 = s.max_disp2.max(dx * dx + dy * dy + dz * dz);
             }
         } else {
             s.max_disp2 = f64::INFINITY;
@@ -251,12 +259,6 @@ impl World {
         Ok(id)
     }
 
-    /// Change the skin horizon (see [`DemConfig::skin_horizon_steps`]); the next rebuild uses it.
-    pub fn set_skin_horizon_steps(&mut self, steps: u32) {
-        self.config.skin_horizon_steps = steps;
-        self.nl.skin_horizon_s = steps as f64 * self.config.dt_s;
-    }
-
     /// Mark the state as changed from outside (positions or velocities edited): forces and the
     /// neighbour list are recomputed before the next step.
     /// The kinetic-energy growth monitor restarts, since an edit may add energy legitimately.
@@ -323,6 +325,8 @@ impl World {
                     .max_displacement2(&self.particles.pos, &self.config.domain)
             }) > half_skin * half_skin;
         if rebuild {
+            // From the configuration at each rebuild: it may be edited between steps.
+            self.nl.skin_horizon_s = self.config.skin_horizon_steps as f64 * self.config.dt_s;
             self.nl.rebuild(
                 &mut self.particles,
                 &mut self.wall_hist,
@@ -383,7 +387,8 @@ impl World {
         let g = self.config.gravity_m_s2;
         let dom = self.config.domain;
         let n = self.particles.len();
-        let have_ref = self.nl.ref_pos.len() == n && self.nl.disp_weight.len() == n;
+        let have_ref = self.nl.ref_pos.len() == n;
+        let weighted = self.nl.disp_weight.len() == n;
         let (ref_pos, disp_weight) = (&self.nl.ref_pos, &self.nl.disp_weight);
         let Particles {
             mass,
@@ -406,10 +411,11 @@ impl World {
             .map(|(c, ((xc, vc), wc))| {
                 let b = c * CHUNK;
                 let e = b + xc.len();
-                let (r, wt) = if have_ref {
-                    (&ref_pos[b..e], &disp_weight[b..e])
+                let r = if have_ref { &ref_pos[b..e] } else { &[][..] };
+                let wt = if weighted {
+                    &disp_weight[b..e]
                 } else {
-                    (&[][..], &[][..])
+                    &[][..]
                 };
                 let k = KickParams { dt, h, g, dom };
                 k.kick_drift_chunk(

@@ -95,14 +95,16 @@ pub struct NeighbourList {
     /// than half its own skin.
     pub skin_m: f64,
     /// Time over which a particle's speed at the rebuild sets its skin [s]: a grain moving at
-    /// |v| gets 2 |v| horizon (at least `skin_m`, at most [`SKIN_CAP`] x `skin_m`), so at that
-    /// speed it reaches half its skin after `horizon`. 0: every particle has `skin_m`.
+    /// |v| gets 2 |v| horizon (at least `skin_m`, at most [`SKIN_CAP`] x `skin_m` and at most
+    /// what keeps its cutoffs within half the span), so at that speed it reaches half its skin
+    /// after `horizon`. 0: every particle has `skin_m`.
     /// A few saltating grains then no longer set the rebuild rate of a whole resting bed.
     pub skin_horizon_s: f64,
     /// Per particle, its skin at the last rebuild [m] (array order).
     pub skin: Vec<f64>,
     /// Per particle, (skin_m / skin)^2: the drift compares weight x displacement^2 with
-    /// (skin_m / 2)^2, which holds each particle to half its own skin.
+    /// (skin_m / 2)^2, which holds each particle to half its own skin. Empty while every
+    /// particle has the rest skin (weights of 1), so the drift skips the product then.
     pub disp_weight: Vec<f64>,
     /// Pair members (array indices); `id[pair_a] < id[pair_b]`.
     pub pair_a: Vec<u32>,
@@ -419,7 +421,8 @@ impl NeighbourList {
     }
 
     /// Largest squared displacement since the last rebuild (y by minimum image), each weighted
-    /// by [`Self::disp_weight`]: the list is good while this stays below (skin_m / 2)^2.
+    /// by [`Self::disp_weight`] (all 1 when it is empty): the list is good while this stays
+    /// below (skin_m / 2)^2.
     pub fn max_displacement2(&self, pos: &[V3], domain: &Domain) -> f64 {
         Self::max_displacement2_from(pos, &self.ref_pos, &self.disp_weight, domain)
     }
@@ -430,25 +433,34 @@ impl NeighbourList {
         weight: &[f64],
         domain: &Domain,
     ) -> f64 {
-        if reference.len() != pos.len() || weight.len() != pos.len() {
+        if reference.len() != pos.len() || !(weight.is_empty() || weight.len() == pos.len()) {
             return f64::INFINITY;
         }
         pos.par_iter()
             .zip(reference.par_iter())
-            .zip(weight.par_iter())
+            .enumerate()
             .with_min_len(1024)
-            .map(|((p, r), w)| {
+            .map(|(i, (p, r))| {
                 let dx = p[0] - r[0];
                 let dy = domain.min_image_y(p[1] - r[1]);
                 let dz = p[2] - r[2];
-                w * (dx * dx + dy * dy + dz * dz)
+                let d2 = dx * dx + dy * dy + dz * dz;
+                if weight.is_empty() {
+                    d2
+                } else {
+                    weight[i] * d2
+                }
             })
             .reduce(|| 0.0, f64::max)
     }
 
-    /// The weights of `skin`: (skin_m / s)^2, exactly 1 at the rest skin.
+    /// The weights of `skin`: (skin_m / s)^2, exactly 1 at the rest skin; none (empty) if all
+    /// are 1.
     fn weights_of(skin_m: f64, skin: &[f64], out: &mut Vec<f64>) {
         out.clear();
+        if skin.iter().all(|&s| s == skin_m) {
+            return;
+        }
         out.extend(skin.iter().map(|&s| {
             let q = skin_m / s;
             q * q
@@ -481,12 +493,12 @@ impl NeighbourList {
                 .as_ref()
                 .is_none_or(|s| s.len() == n && s.iter().all(|&x| x >= base && x <= skin_cap));
             let mut wt = Vec::new();
-            match &restored_skin {
-                Some(s) if skin_ok => Self::weights_of(base, s, &mut wt),
-                _ => wt.resize(n, 1.0),
+            if let (Some(s), true) = (&restored_skin, skin_ok) {
+                Self::weights_of(base, s, &mut wt);
             }
             r.len() == n
                 && skin_ok
+                && r.iter().all(|p| p.iter().all(|c| c.is_finite()))
                 && Self::max_displacement2_from(&parts.pos, r, &wt, domain) <= half_skin * half_skin
         });
         // 1. Keep the histories of touching pairs (ids survive the permutation).

@@ -182,8 +182,6 @@ impl World {
                 ));
             }
         }
-        self.particles = p.clone();
-        self.wall_hist = wh;
         if let Some(r) = &s.neighbour_reference {
             if r.len() != n {
                 return Err(format!(
@@ -203,6 +201,9 @@ impl World {
                 ));
             }
         }
+        // Checked in full: only now is the world's state replaced.
+        self.particles = p.clone();
+        self.wall_hist = wh;
         self.nl.preload_history(&pc.id_i, &pc.id_j, &pc.disp);
         self.nl.restore_reference(
             s.neighbour_reference.clone(),

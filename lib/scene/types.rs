@@ -172,10 +172,12 @@ pub struct Dem {
     #[serde(default = "d::skin_fraction")]
     pub skin_fraction: f64,
     /// DEM steps over which a grain's speed at a neighbour-list rebuild sets its own skin [-]:
-    /// 2 |v| x steps x dt, at least the skin above, at most 8 times it. Default 32: saltating
-    /// grains no longer set the rebuild rate of the resting bed. 0: one fixed skin. A cost
-    /// setting only (contacts are found exactly either way); left out of the written scene at
-    /// the default, so fingerprints of older scenes are unchanged.
+    /// 2 |v| x steps x dt, at least the skin above, at most 8 times it (and within half the
+    /// span). Default 32: saltating grains no longer set the rebuild rate of the resting bed.
+    /// 0: one fixed skin. A cost setting: contacts are found exactly either way and the particle
+    /// states keep their bits; only sums in array order (kinetic energy, the coupling's cell
+    /// sums) move at round-off with the rebuild schedule. Left out of the written scene at the
+    /// default, so fingerprints of older scenes are unchanged.
     #[serde(
         default = "d::skin_horizon_steps",
         skip_serializing_if = "d::is_default_skin_horizon"

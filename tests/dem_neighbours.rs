@@ -61,9 +61,7 @@ fn touching(p: &Particles, dom: &Domain, margin: f64) -> Vec<(u64, u64)> {
     let mut out = Vec::new();
     for i in 0..p.len() {
         for j in i + 1..p.len() {
-            let (a, b) = (p.pos[i], p.pos[j]);
-            let dy = dom.min_image_y(a[1] - b[1]);
-            let d2 = (a[0] - b[0]).powi(2) + dy * dy + (a[2] - b[2]).powi(2);
+            let d2 = dom.distance2(p.pos[i], p.pos[j]);
             let cut = p.radius[i] + p.radius[j] + margin;
             if d2 < cut * cut {
                 out.push((p.id[i].min(p.id[j]), p.id[i].max(p.id[j])));
@@ -142,9 +140,7 @@ fn drift(horizon_steps: u32, steps: usize, span_m: f64) -> (u64, usize, usize) {
             let mut want = std::collections::HashSet::new();
             for i in 0..p.len() {
                 for j in i + 1..p.len() {
-                    let (a, b) = (p.pos[i], p.pos[j]);
-                    let dy = dom.min_image_y(a[1] - b[1]);
-                    let d2 = (a[0] - b[0]).powi(2) + dy * dy + (a[2] - b[2]).powi(2);
+                    let d2 = dom.distance2(p.pos[i], p.pos[j]);
                     let cut = p.radius[i] + p.radius[j] + 0.5 * (nl.skin[i] + nl.skin[j]);
                     if d2 < cut * cut {
                         want.insert((p.id[i].min(p.id[j]), p.id[i].max(p.id[j])));

@@ -104,17 +104,11 @@ impl KickParams {
         }
         if ref_pos.len() == n && disp_weight.len() == n {
             for ((xi, r), wt) in x.iter().zip(ref_pos).zip(disp_weight) {
-                let dx = xi[0] - r[0];
-                let dy = dom.min_image_y(xi[1] - r[1]);
-                let dz = xi[2] - r[2];
-                s.max_disp2 = s.max_disp2.max(wt * (dx * dx + dy * dy + dz * dz));
+                s.max_disp2 = s.max_disp2.max(wt * dom.distance2(*xi, *r));
             }
         } else if ref_pos.len() == n {
             for (xi, r) in x.iter().zip(ref_pos) {
-                let dx = xi[0] - r[0];
-                let dy = dom.min_image_y(xi[1] - r[1]);
-                let dz = xi[2] - r[2];
-                s.max_disp2 = s.max_disp2.max(dx * dx + dy * dy + dz * dz);
+                s.max_disp2 = s.max_disp2.max(dom.distance2(*xi, *r));
             }
         } else {
             s.max_disp2 = f64::INFINITY;

@@ -257,12 +257,8 @@ impl PairSearch<'_> {
                         if self.ids[j] <= id_i || (SKIP_WIDE && self.skins[j] > self.skin_base) {
                             continue;
                         }
-                        let q = self.pos[j];
-                        let dx = p[0] - q[0];
-                        let dy = self.domain.min_image_y(p[1] - q[1]);
-                        let dz = p[2] - q[2];
                         let cut = ri + self.rad[j] + self.skin_base;
-                        if dx * dx + dy * dy + dz * dz < cut * cut {
+                        if self.domain.distance2(p, self.pos[j]) < cut * cut {
                             f(j);
                         }
                     }
@@ -299,12 +295,8 @@ impl PairSearch<'_> {
                         if j == i || (sj > self.skin_base && id_j < id_i) {
                             continue;
                         }
-                        let q = self.pos[j];
-                        let dx = p[0] - q[0];
-                        let dy = self.domain.min_image_y(p[1] - q[1]);
-                        let dz = p[2] - q[2];
                         let cut = ri + self.rad[j] + 0.5 * (si + sj);
-                        if dx * dx + dy * dy + dz * dz < cut * cut {
+                        if self.domain.distance2(p, self.pos[j]) < cut * cut {
                             if id_j > id_i {
                                 own(j);
                             } else {
@@ -441,10 +433,7 @@ impl NeighbourList {
             .enumerate()
             .with_min_len(1024)
             .map(|(i, (p, r))| {
-                let dx = p[0] - r[0];
-                let dy = domain.min_image_y(p[1] - r[1]);
-                let dz = p[2] - r[2];
-                let d2 = dx * dx + dy * dy + dz * dz;
+                let d2 = domain.distance2(*p, *r);
                 if weight.is_empty() {
                     d2
                 } else {

@@ -114,6 +114,14 @@ impl Domain {
             y
         }
     }
+    /// Squared distance from b to a, y by minimum image.
+    #[inline(always)]
+    pub fn distance2(&self, a: V3, b: V3) -> f64 {
+        let dx = a[0] - b[0];
+        let dy = self.min_image_y(a[1] - b[1]);
+        let dz = a[2] - b[2];
+        dx * dx + dy * dy + dz * dz
+    }
     /// Minimum image of a y separation.
     #[inline(always)]
     pub fn min_image_y(&self, dy: f64) -> f64 {

@@ -2,6 +2,9 @@
 //!
 //! `cargo bench --bench dem_throughput -- throughput [N]`: particle-steps per second of a settled
 //! cohesive bed of N grains (default 20,000) on the current rayon pool (RAYON_NUM_THREADS).
+//! `cargo bench --bench dem_throughput -- replay SCENE MESH CKPT CFD_STEPS`: resumes a coupled
+//! run from its checkpoint and times CFD_STEPS coupled steps, with the DEM's phase times, its
+//! listed pairs and contacts per grain and its rebuilds: the cost of a real drifting bed.
 //! `cargo bench --bench dem_throughput -- stability`: settles a cohesive bed of 400 grains at a
 //! range of dt / T_R and prints the r.m.s. speed afterwards, to measure the critical step that
 //! `snowdrift::dem::stability` is calibrated against.
@@ -183,11 +186,65 @@ fn kernel() {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "kernel") {
+    if args.iter().any(|a| a == "replay") {
+        replay(&args);
+    } else if args.iter().any(|a| a == "kernel") {
         kernel();
     } else if args.iter().any(|a| a == "stability") {
         stability();
     } else {
         throughput();
     }
+}
+
+/// Time a few coupled steps resumed from a real checkpoint (nothing is written).
+fn replay(args: &[String]) {
+    use snowdrift::checkpoint::{CheckpointReader, Stage};
+    use snowdrift::mesh::Grid;
+    use snowdrift::scene::Scene;
+    use snowdrift::stages::couple::{CoupleOptions, CoupledRun};
+    let a: Vec<&String> = args.iter().skip_while(|a| *a != "replay").skip(1).collect();
+    if a.len() < 4 {
+        eprintln!("replay SCENE MESH CKPT CFD_STEPS");
+        std::process::exit(2);
+    }
+    let ls = Scene::load(a[0]).unwrap();
+    let grid: Grid = CheckpointReader::open(a[1], &[Stage::Mesh])
+        .unwrap()
+        .restore()
+        .unwrap();
+    let steps: u64 = a[3].parse().unwrap();
+    let opt = CoupleOptions {
+        output_dir: std::env::temp_dir(),
+        until_s: None,
+        resume: None,
+        dt_fraction: None,
+        allow_unstable: false,
+        quiet: true,
+        max_cfd_steps_now: None,
+    };
+    let mut run = CoupledRun::resume(&ls, &grid, std::path::Path::new(a[2]), &opt).unwrap();
+    let n = run.world.particles.len();
+    let (t0, c0, r0) = (
+        Instant::now(),
+        cpu_seconds(),
+        run.world.neighbour_rebuilds(),
+    );
+    run.world.timings = Default::default();
+    for _ in 0..steps {
+        run.advance().unwrap();
+    }
+    let (wall, cpu) = (t0.elapsed().as_secs_f64(), cpu_seconds() - c0);
+    let (pp, pw) = run.world.contact_counts();
+    let dem_steps = steps * ls.scene.couple.dem_steps_per_cfd_step as u64;
+    println!(
+        "{n} grains, {steps} CFD steps ({dem_steps} DEM steps) on {} threads: {wall:.2} s wall, {cpu:.2} s CPU; DEM {:.2} s = {:.2} ms per DEM step; rebuilds {}; pairs listed {:.2} per grain, touching {:.2} per grain (+ {pw} wall contacts)",
+        rayon::current_num_threads(),
+        run.timings.dem_s,
+        run.timings.dem_s / dem_steps as f64 * 1e3,
+        run.world.neighbour_rebuilds() - r0,
+        run.world.n_pairs() as f64 / n as f64,
+        pp as f64 / n as f64,
+    );
+    println!("DEM phase times: {:?}", run.world.timings);
 }

@@ -143,11 +143,17 @@ pub struct NeighbourList {
     /// (owner, partner); then all of them, sorted.
     chunk_extra: Vec<Vec<(u32, u32)>>,
     extra: Vec<(u32, u32)>,
-    /// `carry` rows of smaller id q: `carry_start[q]..carry_start[q + 1]`.
+    /// `carry` rows of smaller id q: `carry_start[q]..carry_start[q + 1]`; with
+    /// `carry_by_owner`, the rows of the owner at array index q before the rebuild.
     carry_start: Vec<u32>,
+    /// `carry` is in the last list's order (grouped by owner index, each group by partner id),
+    /// taken by the rebuild itself: the new pairs find their old owner through the permutation,
+    /// and no sort by id is needed.
+    carry_by_owner: bool,
     perm: Vec<u32>,
     counts: Vec<u32>,
-    /// (id_a, id_b, history) of touching pairs, sorted, for carrying history over a rebuild.
+    /// (id_a, id_b, history) of touching pairs, for carrying history over a rebuild: sorted by
+    /// ids, or in the last list's order with `carry_by_owner`.
     carry: Vec<(u64, u64, V3)>,
     /// `carry` was filled by an import and must be used as is at the next rebuild.
     carry_preloaded: bool,
@@ -412,6 +418,31 @@ impl NeighbourList {
         self.reaction.clear();
     }
 
+    /// The rebuild's own stash: touching pairs in list order, `carry_start` by owner index (the
+    /// arrays keep their order until the permutation, and no particle left since the list was
+    /// built: a removal stashes by id first).
+    fn stash_by_owner(&mut self, ids: &[u64]) {
+        self.restored_ref = None;
+        self.restored_skin = None;
+        self.carry.clear();
+        self.carry_start.clear();
+        self.carry_start.push(0);
+        for i in 0..self.own_start.len().saturating_sub(1) {
+            for k in self.own_start[i] as usize..self.own_start[i + 1] as usize {
+                if self.touching[k] {
+                    let (a, b) = (ids[self.pair_a[k] as usize], ids[self.pair_b[k] as usize]);
+                    self.carry.push((a, b, self.hist[k]));
+                }
+            }
+            self.carry_start.push(self.carry.len() as u32);
+        }
+        self.pair_a.clear();
+        self.pair_b.clear();
+        self.hist.clear();
+        self.touching.clear();
+        self.reaction.clear();
+    }
+
     /// Largest squared displacement since the last rebuild (y by minimum image), each weighted
     /// by [`Self::disp_weight`] (all 1 when it is empty): the list is good while this stays
     /// below (skin_m / 2)^2.
@@ -490,8 +521,14 @@ impl NeighbourList {
                 && r.iter().all(|p| p.iter().all(|c| c.is_finite()))
                 && Self::max_displacement2_from(&parts.pos, r, &wt, domain) <= half_skin * half_skin
         });
-        // 1. Keep the histories of touching pairs (ids survive the permutation).
-        self.stash_history(&parts.id);
+        // 1. Keep the histories of touching pairs: by id after a removal or an import, else in
+        // the list's own order, found again through the permutation.
+        self.carry_by_owner = !self.carry_preloaded && self.own_start.len() <= n + 1;
+        if self.carry_by_owner {
+            self.stash_by_owner(&parts.id);
+        } else {
+            self.stash_history(&parts.id);
+        }
         self.carry_preloaded = false;
         self.rebuilds += 1;
         if n == 0 {
@@ -745,27 +782,31 @@ impl NeighbourList {
         self.reaction.clear();
         self.reaction.resize(np, Reaction::default());
         if !self.carry.is_empty() {
-            // `carry` is sorted by (smaller id, larger id): index it by the smaller id, so a
-            // pair searches only its owner's few carried partners. Ids only grow (inflow and
-            // removal), so past a few times N the index would cost more than it saves: then
-            // every pair searches all rows.
+            // Each new pair searches only its owner's few carried rows. In the rebuild's own
+            // stash they are the rows of the owner's old array index, perm[a] (the same
+            // particle owns the pair: the one of smaller id). A stash by id is sorted by
+            // (smaller id, larger id) and indexed here by the smaller id; ids only grow (inflow
+            // and removal), so past a few times N that index would cost more than it saves,
+            // and every pair searches all rows.
+            let by_owner = self.carry_by_owner;
             let carry = &self.carry;
             let max_lo = carry.last().map_or(0, |c| c.0);
-            let indexed = max_lo <= 4 * n as u64 + 1024;
-            self.carry_start.clear();
-            if indexed {
-                let max_lo = max_lo as usize;
-                self.carry_start.resize(max_lo + 2, 0);
-                for c in carry {
-                    self.carry_start[c.0 as usize + 1] += 1;
-                }
-                for q in 0..=max_lo {
-                    self.carry_start[q + 1] += self.carry_start[q];
+            let indexed = by_owner || max_lo <= 4 * n as u64 + 1024;
+            if !by_owner {
+                self.carry_start.clear();
+                if indexed {
+                    let max_lo = max_lo as usize;
+                    self.carry_start.resize(max_lo + 2, 0);
+                    for c in carry {
+                        self.carry_start[c.0 as usize + 1] += 1;
+                    }
+                    for q in 0..=max_lo {
+                        self.carry_start[q + 1] += self.carry_start[q];
+                    }
                 }
             }
-            let starts = &self.carry_start;
-            let pa = &self.pair_a;
-            let pb = &self.pair_b;
+            let (starts, perm) = (&self.carry_start, &self.perm);
+            let (pa, pb) = (&self.pair_a, &self.pair_b);
             self.hist
                 .par_iter_mut()
                 .zip(self.touching.par_iter_mut())
@@ -773,13 +814,17 @@ impl NeighbourList {
                 .with_min_len(1024)
                 .for_each(|(k, (h, t))| {
                     let (lo, hi) = (ids[pa[k] as usize], ids[pb[k] as usize]);
+                    let row = if by_owner {
+                        perm[pa[k] as usize] as usize
+                    } else {
+                        lo as usize
+                    };
                     let own = if !indexed {
                         &carry[..]
-                    } else if lo > max_lo {
+                    } else if row + 1 >= starts.len() {
                         return;
                     } else {
-                        let lo = lo as usize;
-                        &carry[starts[lo] as usize..starts[lo + 1] as usize]
+                        &carry[starts[row] as usize..starts[row + 1] as usize]
                     };
                     if let Ok(f) = own.binary_search_by(|x| (x.0, x.1).cmp(&(lo, hi))) {
                         *h = own[f].2;

@@ -110,13 +110,14 @@ fn run(a: Args) -> Result<(), StageError> {
         let t = s.timings;
         let (on_roof, airborne, removed, inserted) = s.balance;
         println!(
-            "coupled run to t = {:.4} s ({} CFD steps) in {:.1} s wall ({:.1} wall s per simulated s): DEM {:.1} s ({} steps, {} neighbour rebuilds), air {:.1} s, \
+            "coupled run from t = {:.4} s to t = {:.4} s (CFD step {}) in {:.1} s wall ({:.1} wall s per simulated s): DEM {:.1} s ({} steps, {} neighbour rebuilds), air {:.1} s, \
              coupling {:.1} s, I/O {:.1} s; particles on roof {on_roof}, airborne {airborne}, removed {removed}, inserted {inserted} \
              (initial {}); last checkpoint {}",
+            s.start_time_s,
             s.time_s,
             s.cfd_steps,
             s.wall_s,
-            s.wall_s / s.time_s.max(1e-12),
+            s.wall_s / (s.time_s - s.start_time_s).max(1e-12),
             t.dem_s,
             s.dem_steps,
             s.neighbour_rebuilds,

@@ -895,6 +895,9 @@ impl CoupledRun {
 #[derive(Clone, Debug)]
 pub struct CoupleSummary {
     pub cfd_steps: u64,
+    /// Simulated time at which this invocation started (0, or the resumed checkpoint's) and
+    /// at which it ended [s].
+    pub start_time_s: f64,
     pub time_s: f64,
     pub wall_s: f64,
     pub timings: Timings,
@@ -1026,6 +1029,7 @@ pub fn run(
         })?;
     Ok(CoupleSummary {
         cfd_steps: run.clock.coupling_counter,
+        start_time_s: t_sim0,
         time_s: run.clock.time_s,
         wall_s: started.elapsed().as_secs_f64(),
         timings: run.timings,

@@ -143,17 +143,13 @@ pub struct NeighbourList {
     /// (owner, partner); then all of them, sorted.
     chunk_extra: Vec<Vec<(u32, u32)>>,
     extra: Vec<(u32, u32)>,
-    /// `carry` rows of smaller id q: `carry_start[q]..carry_start[q + 1]`; with
-    /// `carry_by_owner`, the rows of the owner at array index q before the rebuild.
+    /// `carry` rows of smaller id q: `carry_start[q]..carry_start[q + 1]`; after the rebuild's
+    /// own stash ([`Self::stash_by_owner`]), the rows of the owner at array index q before it.
     carry_start: Vec<u32>,
-    /// `carry` is in the last list's order (grouped by owner index, each group by partner id),
-    /// taken by the rebuild itself: the new pairs find their old owner through the permutation,
-    /// and no sort by id is needed.
-    carry_by_owner: bool,
     perm: Vec<u32>,
     counts: Vec<u32>,
     /// (id_a, id_b, history) of touching pairs, for carrying history over a rebuild: sorted by
-    /// ids, or in the last list's order with `carry_by_owner`.
+    /// ids, or in the last list's order after the rebuild's own stash.
     carry: Vec<(u64, u64, V3)>,
     /// `carry` was filled by an import and must be used as is at the next rebuild.
     carry_preloaded: bool,
@@ -343,14 +339,7 @@ impl NeighbourList {
             };
             self.carry.push((lo, hi, h));
         }
-        self.carry
-            .sort_unstable_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)));
-        self.carry_preloaded = true;
-        self.pair_a.clear();
-        self.pair_b.clear();
-        self.hist.clear();
-        self.touching.clear();
-        self.reaction.clear();
+        self.keep_carry_by_id();
     }
 
     /// The id-keyed histories waiting for the next rebuild (after a removal or an import), if
@@ -400,30 +389,24 @@ impl NeighbourList {
         if self.carry_preloaded {
             return;
         }
-        self.carry.clear();
-        for k in 0..self.pair_a.len() {
-            if self.touching[k] {
-                let a = ids[self.pair_a[k] as usize];
-                let b = ids[self.pair_b[k] as usize];
-                self.carry.push((a, b, self.hist[k]));
-            }
-        }
-        self.carry
-            .sort_unstable_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)));
-        self.carry_preloaded = true;
-        self.pair_a.clear();
-        self.pair_b.clear();
-        self.hist.clear();
-        self.touching.clear();
-        self.reaction.clear();
+        self.collect_touching(ids);
+        self.keep_carry_by_id();
     }
 
-    /// The rebuild's own stash: touching pairs in list order, `carry_start` by owner index (the
-    /// arrays keep their order until the permutation, and no particle left since the list was
-    /// built: a removal stashes by id first).
+    /// The rebuild's own stash: touching pairs in list order (grouped by owner index, each group
+    /// by partner id), `carry_start` by owner index, so no sort by id is needed: the arrays keep
+    /// their order until the permutation, and no particle left since the list was built (a
+    /// removal or an import stashes by id first).
     fn stash_by_owner(&mut self, ids: &[u64]) {
         self.restored_ref = None;
         self.restored_skin = None;
+        self.collect_touching(ids);
+        self.drop_pairs();
+    }
+
+    /// The touching pairs into `carry` as (id_a, id_b, history), in list order, and
+    /// `carry_start` over them by owner index.
+    fn collect_touching(&mut self, ids: &[u64]) {
         self.carry.clear();
         self.carry_start.clear();
         self.carry_start.push(0);
@@ -436,6 +419,21 @@ impl NeighbourList {
             }
             self.carry_start.push(self.carry.len() as u32);
         }
+    }
+
+    /// Sort `carry` by ids, to be used as is at the next rebuild, and drop the list it came
+    /// from (its indices are about to go stale).
+    fn keep_carry_by_id(&mut self) {
+        self.carry
+            .sort_unstable_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)));
+        self.carry_preloaded = true;
+        self.drop_pairs();
+    }
+
+    /// Drop the pairs and their owner ranges, so no stale range outlives them (the next
+    /// rebuild makes new ones).
+    fn drop_pairs(&mut self) {
+        self.own_start.clear();
         self.pair_a.clear();
         self.pair_b.clear();
         self.hist.clear();
@@ -523,8 +521,8 @@ impl NeighbourList {
         });
         // 1. Keep the histories of touching pairs: by id after a removal or an import, else in
         // the list's own order, found again through the permutation.
-        self.carry_by_owner = !self.carry_preloaded && self.own_start.len() <= n + 1;
-        if self.carry_by_owner {
+        let by_owner = !self.carry_preloaded && self.own_start.len() <= n + 1;
+        if by_owner {
             self.stash_by_owner(&parts.id);
         } else {
             self.stash_history(&parts.id);
@@ -532,11 +530,7 @@ impl NeighbourList {
         self.carry_preloaded = false;
         self.rebuilds += 1;
         if n == 0 {
-            self.pair_a.clear();
-            self.pair_b.clear();
-            self.hist.clear();
-            self.touching.clear();
-            self.reaction.clear();
+            // The stash above dropped the pairs and their ranges.
             self.own_start.clear();
             self.own_start.push(0);
             self.b_start.clear();
@@ -788,7 +782,6 @@ impl NeighbourList {
             // (smaller id, larger id) and indexed here by the smaller id; ids only grow (inflow
             // and removal), so past a few times N that index would cost more than it saves,
             // and every pair searches all rows.
-            let by_owner = self.carry_by_owner;
             let carry = &self.carry;
             let max_lo = carry.last().map_or(0, |c| c.0);
             let indexed = by_owner || max_lo <= 4 * n as u64 + 1024;

@@ -7,7 +7,8 @@ use snowdrift::profile::codes::{
 use snowdrift::profile::metrics::{profile_metrics, write_metrics_json};
 use snowdrift::profile::output::{plot_evolution, plot_profile, write_profile_csv};
 use snowdrift::profile::{
-    depth_profile, detect_stable, DepthOptions, ParticleView, RestRule, RoofStrip, Snapshot,
+    depth_profile, detect_stable, last_window_means, DepthOptions, ParticleView, RestRule,
+    RoofStrip, Snapshot, StableMeasure, StableRule,
 };
 use std::f64::consts::PI;
 
@@ -22,27 +23,43 @@ fn series(ts: &[f64], rate: f64, t_stop: f64) -> Vec<Vec<f64>> {
         .collect()
 }
 
+fn snapshot_rule(tolerance: f64) -> StableRule {
+    StableRule::new(tolerance, 0.2, StableMeasure::Snapshot)
+}
+
+fn mean_rule(tolerance: f64) -> StableRule {
+    StableRule::new(tolerance, 0.2, StableMeasure::WindowMean)
+}
+
+/// Deterministic uniform noise in [-a, a] (a 64-bit LCG, Knuth's MMIX constants).
+fn noise(seed: &mut u64, a: f64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    a * (2.0 * ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 1.0)
+}
+
 #[test]
-fn profile_stable_detector_synthetic() {
+fn profile_stable_snapshot_measure_synthetic() {
     let ts = times(25, 0.05); // 0 .. 1.2 s
                               // Converges at 0.6 s.
-    let st = detect_stable(&ts, &series(&ts, 0.4, 0.6), 0.05, 0.2).unwrap();
+    let st = detect_stable(&ts, &series(&ts, 0.4, 0.6), snapshot_rule(0.05)).unwrap();
     println!("converging at 0.6 s: {st:?}");
     // At 0.4 per second: from t = 0.50 the change up to 0.6 is 0.04 (< 0.05) and then nil, so
     // 0.50 qualifies; from 0.45 it is 0.06.
     assert!((st.t_stable_s.unwrap() - 0.5).abs() < 1e-12);
     assert!(st.stable_at_end);
-    assert_eq!(st.final_window_max_change, Some(0.0));
+    assert_eq!(st.final_change, Some(0.0));
 
     // Still drifting at 0.5 per second: a 0.2 s window sees 0.1.
-    let st = detect_stable(&ts, &series(&ts, 0.5, 10.0), 0.05, 0.2).unwrap();
+    let st = detect_stable(&ts, &series(&ts, 0.5, 10.0), snapshot_rule(0.05)).unwrap();
     assert_eq!(st.t_stable_s, None);
-    assert!((st.final_window_max_change.unwrap() - 0.1).abs() < 1e-12);
+    assert!((st.final_change.unwrap() - 0.1).abs() < 1e-12);
     assert!(!st.stable_at_end);
 
     // Just below and just above the tolerance over the window (rate * 0.2 s = 0.049 / 0.051).
-    let below = detect_stable(&ts, &series(&ts, 0.245, 10.0), 0.05, 0.2).unwrap();
-    let above = detect_stable(&ts, &series(&ts, 0.255, 10.0), 0.05, 0.2).unwrap();
+    let below = detect_stable(&ts, &series(&ts, 0.245, 10.0), snapshot_rule(0.05)).unwrap();
+    let above = detect_stable(&ts, &series(&ts, 0.255, 10.0), snapshot_rule(0.05)).unwrap();
     assert_eq!(below.t_stable_s, Some(0.0));
     assert_eq!(above.t_stable_s, None);
 
@@ -51,18 +68,129 @@ fn profile_stable_detector_synthetic() {
         .iter()
         .map(|&t| vec![0.2 + 0.6 * (t.clamp(0.3, 0.8) - 0.3), 1.0, 0.7])
         .collect();
-    let st = detect_stable(&ts, &lull, 0.05, 0.2).unwrap();
+    let st = detect_stable(&ts, &lull, snapshot_rule(0.05)).unwrap();
     // From 0.70 the change to 0.8 is 0.06, from 0.75 it is 0.03.
     assert!((st.t_stable_s.unwrap() - 0.75).abs() < 1e-12, "{st:?}");
 
     // A series shorter than the window cannot be declared stable.
     let short = times(3, 0.05);
-    let st = detect_stable(&short, &series(&short, 0.0, 0.0), 0.05, 0.2).unwrap();
+    let st = detect_stable(&short, &series(&short, 0.0, 0.0), snapshot_rule(0.05)).unwrap();
     assert_eq!(st.t_stable_s, None);
-    assert_eq!(st.final_window_max_change, None);
+    assert_eq!(st.final_change, None);
 
     // Bad input is refused.
-    assert!(detect_stable(&[0.0, 0.0], &series(&[0.0, 0.0], 0.0, 0.0), 0.05, 0.2).is_err());
+    assert!(detect_stable(
+        &[0.0, 0.0],
+        &series(&[0.0, 0.0], 0.0, 0.0),
+        snapshot_rule(0.05)
+    )
+    .is_err());
+}
+
+/// The `window_mean` measure: a ramp that stops at T is stable from T; an early lull does not
+/// count; a stationary profile whose snapshots are noisier than the tolerance passes (where the
+/// `snapshot` measure fails it) and the same noise on a growing drift fails; a resumed run's
+/// repeated snapshot does not weigh twice in a mean.
+#[test]
+fn profile_stable_window_mean_measure_synthetic() {
+    let ts = times(25, 0.05); // 0 .. 1.2 s, 4 snapshots per 0.2 s window
+                              // Ramp at 0.4 per second to 0.6 s. The comparison ending at 0.8 s sets (0.4, 0.6] (the
+                              // last 0.06, 0.04, 0.02, 0 below the end value: mean 0.03) against (0.6, 0.8] (0): 0.03;
+                              // the one ending at 0.75 s gives 0.05, over a tolerance of 0.045. Stable from the boundary
+                              // of the 0.8 s comparison, 0.6 s: the time the ramp stopped.
+    let st = detect_stable(&ts, &series(&ts, 0.4, 0.6), mean_rule(0.045)).unwrap();
+    println!("ramp to 0.6 s: {st:?}");
+    assert!((st.t_stable_s.unwrap() - 0.6).abs() < 1e-9, "{st:?}");
+    assert!(st.stable_at_end);
+    assert_eq!(st.final_change, Some(0.0));
+    assert_eq!(st.measure, StableMeasure::WindowMean);
+
+    // Still growing at 0.5 per second: the window means differ by 0.5 x 0.2.
+    let st = detect_stable(&ts, &series(&ts, 0.5, 10.0), mean_rule(0.05)).unwrap();
+    assert_eq!(st.t_stable_s, None);
+    assert!((st.final_change.unwrap() - 0.1).abs() < 1e-12);
+    assert!(!st.stable_at_end);
+
+    // Quiet to 0.3 s, growing at 0.6 per second to 0.8 s, then fixed. The comparison ending at
+    // 0.4 s is quiet (0.0225), the one at 0.5 s is not (0.075): the lull does not count. At
+    // 1.0 s: 0.045, at 0.95 s: 0.0975. Stable from 0.8 s.
+    let lull: Vec<Vec<f64>> = ts
+        .iter()
+        .map(|&t| vec![0.2 + 0.6 * (t.clamp(0.3, 0.8) - 0.3), 1.0, 0.7])
+        .collect();
+    let st = detect_stable(&ts, &lull, mean_rule(0.05)).unwrap();
+    assert!((st.t_stable_s.unwrap() - 0.8).abs() < 1e-9, "{st:?}");
+
+    // Shorter than two windows: no verdict.
+    let short = times(8, 0.05);
+    let st = detect_stable(&short, &series(&short, 0.0, 0.0), mean_rule(0.05)).unwrap();
+    assert_eq!(st.final_change, None);
+    assert!(!st.stable_at_end);
+    assert!(last_window_means(&short, &series(&short, 0.0, 0.0), 0.2).is_none());
+
+    // A fixed profile of 30 bins under uniform noise of +-0.04 per bin and snapshot (the Case 1
+    // runs show 0.05-0.07 from one snapshot to the next). One snapshot to the next differs by
+    // up to 0.08 in some bin; window means of 4 by about 0.04 at most.
+    let base: Vec<f64> = (0..30).map(|b| 0.3 + 0.02 * b as f64).collect();
+    let mut seed = 2016;
+    let noisy: Vec<Vec<f64>> = ts
+        .iter()
+        .map(|_| base.iter().map(|v| v + noise(&mut seed, 0.04)).collect())
+        .collect();
+    let by_mean = detect_stable(&ts, &noisy, mean_rule(0.05)).unwrap();
+    let by_snap = detect_stable(&ts, &noisy, snapshot_rule(0.05)).unwrap();
+    println!("stationary, noise +-0.04: window_mean {by_mean:?}\nsnapshot {by_snap:?}");
+    assert!(by_mean.stable_at_end && by_mean.final_change.unwrap() < 0.045);
+    // Four snapshots per window leave a tail near the tolerance: some earlier comparison may
+    // reach it, so only "stable from some time before the last comparison" is asserted.
+    assert!(by_mean.t_stable_s.unwrap() <= 1.0 + 1e-9, "{by_mean:?}");
+    assert!(!by_snap.stable_at_end && by_snap.final_change.unwrap() > 0.05);
+    assert_eq!(by_snap.t_stable_s, None);
+    assert!(by_mean.snapshot_noise_floor.unwrap() > 0.05);
+
+    // The same noise on a bin growing at 0.5 per second: about 0.1 between window means.
+    let growing: Vec<Vec<f64>> = noisy
+        .iter()
+        .zip(&ts)
+        .map(|(p, &t)| {
+            let mut p = p.clone();
+            p[5] += 0.5 * t;
+            p
+        })
+        .collect();
+    let st = detect_stable(&ts, &growing, mean_rule(0.05)).unwrap();
+    println!("growing under the same noise: {st:?}");
+    assert!(!st.stable_at_end && (st.final_change.unwrap() - 0.1).abs() < 0.03);
+
+    // A resumed run repeats its last state 1 us later: left out of the mean.
+    let mut tr = ts.clone();
+    tr.insert(23, ts[22] + 1e-6);
+    let mut gr = growing.clone();
+    gr.insert(23, growing[22].clone());
+    let resumed = detect_stable(&tr, &gr, mean_rule(0.05)).unwrap();
+    assert_eq!(resumed.final_change, st.final_change);
+    assert_eq!(resumed.window_mean_history, st.window_mean_history);
+    let [a, b] = last_window_means(&tr, &gr, 0.2).unwrap();
+    assert!((a.from_s - 0.8).abs() < 1e-9 && (b.to_s - 1.2).abs() < 1e-9);
+    assert_eq!(
+        st.final_change.unwrap(),
+        b.s_over_smax
+            .iter()
+            .zip(&a.s_over_smax)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    );
+    // Nor does it break a stable stretch: the ramp to 0.6 s, resumed at 0.9 s.
+    let ramp = series(&ts, 0.4, 0.6);
+    let mut rr = ramp.clone();
+    rr.insert(19, ramp[18].clone());
+    let mut tq = ts.clone();
+    tq.insert(19, ts[18] + 1e-6);
+    let resumed_ramp = detect_stable(&tq, &rr, mean_rule(0.045)).unwrap();
+    assert!(
+        (resumed_ramp.t_stable_s.unwrap() - 0.6).abs() < 1e-9,
+        "{resumed_ramp:?}"
+    );
 }
 
 /// The two figures reported beside criterion (3): ripple-like noise of +-a on a fixed profile
@@ -78,14 +206,19 @@ fn profile_stable_noise_floor_and_window_mean() {
             vec![0.5 + e, 1.0, 0.7 - e]
         })
         .collect();
-    let st = detect_stable(&ts, &noisy, 0.05, 0.2).unwrap();
+    let st = detect_stable(&ts, &noisy, snapshot_rule(0.05)).unwrap();
     println!("ripples +-{a}: {st:?}");
     assert!(!st.stable_at_end, "0.08 per snapshot is over the 5 %");
+    assert!(
+        detect_stable(&ts, &noisy, mean_rule(0.05))
+            .unwrap()
+            .stable_at_end
+    );
     assert!((st.snapshot_noise_floor.unwrap() - 2.0 * a).abs() < 1e-12);
     assert!(st.window_mean_change.unwrap() < 1e-12);
 
     let drift = series(&ts, 0.5, 10.0);
-    let st = detect_stable(&ts, &drift, 0.05, 0.2).unwrap();
+    let st = detect_stable(&ts, &drift, mean_rule(0.05)).unwrap();
     assert!((st.snapshot_noise_floor.unwrap() - 0.5 * 0.05).abs() < 1e-12);
     assert!((st.window_mean_change.unwrap() - 0.5 * 0.2).abs() < 1e-12);
 
@@ -94,7 +227,7 @@ fn profile_stable_noise_floor_and_window_mean() {
     tr.insert(23, ts[22] + 1e-6);
     let mut dr = drift.clone();
     dr.insert(23, drift[22].clone());
-    let st = detect_stable(&tr, &dr, 0.05, 0.2).unwrap();
+    let st = detect_stable(&tr, &dr, mean_rule(0.05)).unwrap();
     assert!(
         (st.snapshot_noise_floor.unwrap() - 0.025).abs() < 1e-12,
         "{st:?}"
@@ -102,7 +235,7 @@ fn profile_stable_noise_floor_and_window_mean() {
 
     // Shorter than two windows: no window-mean figure.
     let short = times(6, 0.05);
-    let st = detect_stable(&short, &series(&short, 0.5, 10.0), 0.05, 0.2).unwrap();
+    let st = detect_stable(&short, &series(&short, 0.5, 10.0), mean_rule(0.05)).unwrap();
     assert_eq!(st.window_mean_change, None);
     assert!(st.snapshot_noise_floor.is_some());
 }
@@ -176,7 +309,7 @@ fn profile_metrics_outputs_synthetic_drift() {
         last = Some(p);
     }
     let p = last.unwrap();
-    let m = profile_metrics(&p, h0, h0, &snaps, 2, 0.05, 0.2).unwrap();
+    let m = profile_metrics(&p, h0, h0, &snaps, 2, snapshot_rule(0.05)).unwrap();
     println!(
         "peak s/S_d {:.3} at x/H {:.3}; end s {:.4} m, erosion {:.4} m; last change {:?}; stable {:?}",
         m.peak_s_over_sd,

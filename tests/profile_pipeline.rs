@@ -2,7 +2,7 @@
 //! parsed from TOML.
 
 use snowdrift::profile::pipeline::{analyse, write_outputs, ProfileConfig, SolidFractionSource};
-use snowdrift::profile::ParticleView;
+use snowdrift::profile::{ParticleView, StableMeasure};
 use std::f64::consts::PI;
 
 const D: f64 = 0.003;
@@ -61,6 +61,9 @@ fn profile_pipeline_end_to_end() {
     let mut cfg = ProfileConfig::zhao2016_case1();
     cfg.strip.span_m = 3.0 * D;
     cfg.h0_m = 0.099;
+    // Snapshots 0.1 s apart are too coarse for the default window means (two per window) to
+    // place the end of a drift that stops at 0.3 s; the snapshot measure's 0.3 s is exact.
+    cfg.stable_measure = StableMeasure::Snapshot;
     let h0 = cfg.h0_m;
     let beds: Vec<(f64, Bed)> = (0..=6)
         .map(|j| {

@@ -488,14 +488,20 @@ fn stage_profile_run_directory_evolution_and_air() {
         .map(|v| v.as_f64().unwrap())
         .collect();
     assert_eq!(times, vec![0.0, 0.1, 0.3]);
-    let t_stable = m["stable"]["t_stable_s"].as_f64().unwrap();
-    assert!((t_stable - 0.1).abs() < 1e-12, "stable from {t_stable}");
+    // 0.3 s of snapshots: too short for the default window means (two windows of 0.2 s), so no
+    // verdict; the snapshot measure beside it sees the bed unchanged from 0.1 s on.
+    assert_eq!(m["stable"]["measure"], "window_mean");
+    assert!(m["stable"]["t_stable_s"].is_null(), "{}", m["stable"]);
+    assert!(m["stable"]["final_change"].is_null(), "{}", m["stable"]);
+    let snap = m["stable"]["snapshot_change"].as_f64().unwrap();
+    assert!(snap < 0.05, "snapshot change {snap}");
     // The strip: one rectangle per (snapshot, bin) band cell at least.
     let rects = count_tag(&out.join("evolution.svg"), "rect", None);
     println!("evolution.svg: {rects} rects for 3 x 30 cells");
     assert!(rects >= 3 * 30, "rects {rects}");
-    // The stable-state figure: the two snapshots from t = 0.1 s, each a line plus its legend.
-    for i in 0..2 {
+    // The stable-state figure without a stable state: the last snapshots (all three), each a
+    // line plus its legend, and no window means.
+    for i in 0..3 {
         let n = count_tag(
             &out.join("stable.svg"),
             "polyline",
@@ -507,7 +513,7 @@ fn stage_profile_run_directory_evolution_and_air() {
         count_tag(
             &out.join("stable.svg"),
             "polyline",
-            Some(&snowdrift::report::series_colour_hex(2))
+            Some(&snowdrift::report::series_colour_hex(3))
         ),
         0
     );

@@ -139,9 +139,13 @@ fn a_paper_like_drift_passes_and_the_report_holds_every_criterion() {
         );
     }
     assert!(
-        md.contains("stable from t = 0.800 s (paper: 1.0 s)"),
+        md.contains("stable from t = 0.900 s (paper: 1.0 s)"),
         "{md}"
     );
+    // The drift appears between the 0.7 s and 0.8 s snapshots. The 0.2 s windows on either side
+    // of 0.9 s (0.8-0.9 and 1.0-1.1 s) are the first pair with the drift in both: stable from
+    // 0.9 s, by window means.
+    assert!(md.contains("(0.2 s means)"), "{md}");
     assert!(md.contains("124000 on the roof (-0.6 %)"), "{md}");
     assert!(md.contains("No records"), "empty ladder not said:\n{md}");
     let json: serde_json::Value =
@@ -188,16 +192,20 @@ fn the_run_on_loop_goes_to_the_end_time_then_on_until_stable_or_the_cap() {
     // No profile yet: the scene's end time (Case 1: 1.0 s).
     assert_eq!(next(&d), "1");
     std::fs::create_dir_all(d.join("profile")).unwrap();
-    // Stable from 0.8 s, the run at 1.0 s covers 0.8-1.0: done.
+    // At 1.0 s the window before the last (0.6-0.8 s) still holds the snapshot of 0.7 s, from
+    // before the drift: on by extend_s = 0.2 s.
     write_run(&d, 1.0, 124_000, -0.05);
+    assert_eq!(next(&d), "1.2");
+    // At 1.2 s both windows (0.8-1.0, 1.0-1.2 s) hold the drift: done.
+    write_run(&d, 1.2, 124_000, -0.05);
     assert_eq!(next(&d), "done");
-    // Not stable at 1.0 s: on by extend_s = 0.2 s.
+    // Not stable at 1.2 s, one bin of the last snapshot off: on to 1.4 s.
     let m = d.join("profile/metrics.json");
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
-    v["evolution_s_over_smax"][9][3] = serde_json::json!(0.9);
+    v["evolution_s_over_smax"][12][3] = serde_json::json!(0.9);
     std::fs::write(&m, v.to_string()).unwrap();
-    assert_eq!(next(&d), "1.2");
+    assert_eq!(next(&d), "1.4");
     // At the cap (3.0 s) and still moving: done (criterion 3 then fails in the report).
     write_run(&d, 3.0, 124_000, -0.05);
     let mut v: serde_json::Value =

@@ -14,11 +14,15 @@ pub mod pipeline;
 pub mod recirculation;
 pub mod resting;
 pub mod sphere;
+pub mod stable;
 
 pub use depth::{depth_profile, DepthOptions, DepthProfile, RoofStrip};
 pub use load::{load_dem_kn_m2, load_real_kn_m2, G_M_S2};
-pub use metrics::{detect_stable, ProfileMetrics, Snapshot, StableState};
+pub use metrics::{ProfileMetrics, Snapshot};
 pub use resting::{resting_mask, speeds_from_velocity, ParticleView, RestRule};
+pub use stable::{
+    detect_stable, last_window_means, StableMeasure, StableRule, StableState, WindowMean,
+};
 
 /// Bad input to a profile computation; the message names the quantity.
 #[derive(Debug, thiserror::Error)]

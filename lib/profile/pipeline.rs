@@ -13,6 +13,7 @@ use super::depth::{
 use super::metrics::{profile_metrics, ProfileMetrics, Snapshot};
 use super::output::{plot_evolution, plot_profile, write_profile_csv};
 use super::resting::{resting_mask, ParticleView, RestRule};
+use super::stable::{StableMeasure, StableRule};
 use super::ProfileError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -93,6 +94,9 @@ pub struct ProfileConfig {
     pub stable_tolerance: f64,
     #[serde(default = "default_window")]
     pub stable_window_s: f64,
+    /// How the stable-state test measures the change (`super::stable`).
+    #[serde(default)]
+    pub stable_measure: StableMeasure,
     #[serde(default)]
     pub asce7: Option<Asce7Input>,
     #[serde(default)]
@@ -122,6 +126,7 @@ impl ProfileConfig {
             end_bins: default_end_bins(),
             stable_tolerance: default_tol(),
             stable_window_s: default_window(),
+            stable_measure: StableMeasure::default(),
             asce7: Some(Asce7Input {
                 edition: Asce7Edition::Asce7_16,
                 pg_kn_m2: 1.0,
@@ -280,8 +285,11 @@ pub fn analyse(
         s_d,
         &snaps,
         cfg.end_bins,
-        cfg.stable_tolerance,
-        cfg.stable_window_s,
+        StableRule::new(
+            cfg.stable_tolerance,
+            cfg.stable_window_s,
+            cfg.stable_measure,
+        ),
     )?;
     let initial_mean = (cfg.h0_m > 0.0).then(|| {
         let s = &profiles[0].1.s_volume_m;

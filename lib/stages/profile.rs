@@ -19,7 +19,7 @@ use crate::profile::codes::{Asce7Edition, Asce7Input, En1991Input};
 use crate::profile::pipeline::SolidFractionSource;
 use crate::profile::pipeline::{analyse, write_outputs, ProfileConfig, ProfileRun};
 use crate::profile::recirculation::{probe_line, recirculation};
-use crate::profile::{resting_mask, ParticleView, RestRule, RoofStrip};
+use crate::profile::{last_window_means, resting_mask, ParticleView, RestRule, RoofStrip};
 use crate::report::{self, FieldMap, LineChart, Series, SeriesKind};
 use crate::scene::{LoadedScene, Scene};
 use std::path::{Path, PathBuf};
@@ -427,6 +427,7 @@ pub fn run(o: &ProfileOptions) -> Result<Vec<PathBuf>, StageError> {
     let mut staged =
         write_outputs(&run, &cfg, staging.path()).map_err(|e| write_failed(&o.output, e))?;
     staged.extend(plot_stable(&run, staging.path())?);
+    staged.extend(plot_convergence(&run, staging.path())?);
     staged.push(write_profile_h5(&run, &scene, &snaps, staging.path())?);
     if let Some((with_snow, without)) = &fluid_pair {
         // The probe line over the snow follows the surface of the profile of the same file.
@@ -501,7 +502,8 @@ fn fluid_inputs(
 }
 
 /// s/s_max of the snapshots from the stable time on (at most 6, evenly spread; the last 4 when
-/// no stable state was found): lines that lie on each other show principle 1 of Sect. 3.5.
+/// no stable state was found), and dashed, the two window means the `window_mean` measure
+/// compares at the end: lines that lie on each other show principle 1 of Sect. 3.5.
 fn plot_stable(run: &ProfileRun, dir: &Path) -> Result<Vec<PathBuf>, StageError> {
     let m = &run.metrics.metrics;
     let n = m.evolution_times_s.len();
@@ -534,6 +536,19 @@ fn plot_stable(run: &ProfileRun, dir: &Path) -> Result<Vec<PathBuf>, StageError>
             SeriesKind::Line,
         ));
     }
+    let means = last_window_means(
+        &m.evolution_times_s,
+        &m.evolution_s_over_smax,
+        m.stable.window_s,
+    );
+    for w in means.iter().flatten() {
+        chart.series.push(Series::new(
+            &format!("mean {:.2}-{:.2} s", w.from_s, w.to_s),
+            m.x_over_h.clone(),
+            w.s_over_smax.clone(),
+            SeriesKind::Dashed,
+        ));
+    }
     chart.x_range = Some((
         0.0,
         run.profiles[0].1.strip.length_m / run.profiles[0].1.strip.h_m,
@@ -542,6 +557,57 @@ fn plot_stable(run: &ProfileRun, dir: &Path) -> Result<Vec<PathBuf>, StageError>
     chart.legend = report::LegendCorner::LowerRight;
     let w = report::write_line_chart(&chart, &dir.join("stable"))
         .map_err(|e| write_failed(&dir.join("stable"), e))?;
+    Ok(vec![w.svg, w.png])
+}
+
+/// The stable-state measures against time: the change of the window means (judged by default)
+/// and the snapshot-to-snapshot change, with the tolerance.
+fn plot_convergence(run: &ProfileRun, dir: &Path) -> Result<Vec<PathBuf>, StageError> {
+    let st = &run.metrics.metrics.stable;
+    let times = &run.metrics.metrics.evolution_times_s;
+    let mut chart = LineChart::new(
+        &format!(
+            "Change of s/s_max: {w} s means against the {w} s before, and snapshot to snapshot",
+            w = st.window_s
+        ),
+        "t (s)",
+        "largest change of s/s_max in a bin",
+    );
+    let split = |v: &[(f64, f64)]| -> (Vec<f64>, Vec<f64>) { v.iter().copied().unzip() };
+    let (tw, cw) = split(&st.window_mean_history);
+    let (ts, cs) = split(&st.snapshot_step_history);
+    chart.series.push(Series::new(
+        &format!("{} s means", st.window_s),
+        tw,
+        cw,
+        SeriesKind::Line,
+    ));
+    chart.series.push(Series::new(
+        "snapshot to snapshot",
+        ts,
+        cs,
+        SeriesKind::Points,
+    ));
+    let (t0, t1) = (
+        times.first().copied().unwrap_or(0.0),
+        times.last().copied().unwrap_or(1.0),
+    );
+    chart.series.push(Series::new(
+        &format!("tolerance {}", st.tolerance),
+        vec![t0, t1],
+        vec![st.tolerance; 2],
+        SeriesKind::Dashed,
+    ));
+    let top = chart
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .fold(0.0, f64::max);
+    chart.x_range = Some((t0, t1.max(t0 + 1e-9)));
+    chart.y_range = Some((0.0, 1.1 * top));
+    chart.legend = report::LegendCorner::UpperRight;
+    let w = report::write_line_chart(&chart, &dir.join("convergence"))
+        .map_err(|e| write_failed(&dir.join("convergence"), e))?;
     Ok(vec![w.svg, w.png])
 }
 

@@ -184,31 +184,34 @@ fn stable_in(
     profile: &Path,
 ) -> Result<(bool, String), StageError> {
     let s = &criteria.stable_state;
-    let st = crate::profile::detect_stable(
-        &m.evolution_times_s,
-        &m.evolution_s_over_smax,
-        s.tolerance,
-        s.window_s,
-    )
-    .map_err(|e| bad(&profile.join("metrics.json"), e))?;
+    let st =
+        crate::profile::detect_stable(&m.evolution_times_s, &m.evolution_s_over_smax, s.rule())
+            .map_err(|e| bad(&profile.join("metrics.json"), e))?;
     let t = m.evolution_times_s.last().copied().unwrap_or(0.0);
-    let text = match st.final_window_max_change {
+    let or_na = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.4}"));
+    let text = match st.final_change {
         Some(c) => format!(
-            "t = {t:.4} s: s/s_max changed by {c:.4} over the last {} s (tolerance {}; snapshot to snapshot {})",
+            "t = {t:.4} s: s/s_max changed by {c:.4} over the last {} s by {} (tolerance {}; snapshots within the window {}, snapshot to snapshot {})",
             s.window_s,
+            st.measure.name(),
             s.tolerance,
-            st.snapshot_noise_floor.map_or("n/a".into(), |v| format!("{v:.4}")),
+            or_na(st.snapshot_change),
+            or_na(st.snapshot_noise_floor),
         ),
         None => format!(
-            "t = {t:.4} s: the snapshots do not yet cover a window of {} s",
-            s.window_s
+            "t = {t:.4} s: the snapshots do not yet cover the {} s the {} measure needs",
+            match st.measure {
+                crate::profile::StableMeasure::WindowMean => 2.0 * s.window_s,
+                crate::profile::StableMeasure::Snapshot => s.window_s,
+            },
+            st.measure.name()
         ),
     };
     Ok((st.stable_at_end, text))
 }
 
 /// Pictures of the profile stage copied beside the report, with their captions.
-const PICTURES: [(&str, &str); 5] = [
+const PICTURES: [(&str, &str); 6] = [
     (
         "profile.png",
         "Depth profile s/S_d against x/H with the ASCE 7 and EN 1991-1-3 shapes (cf. Fig. 9)",
@@ -219,7 +222,11 @@ const PICTURES: [(&str, &str); 5] = [
     ),
     (
         "stable.png",
-        "Largest change of s/s_max between snapshots (stable-state test)",
+        "s/s_max of the last snapshots and, dashed, the two window means compared by the stable-state test",
+    ),
+    (
+        "convergence.png",
+        "Stable-state test against time: change of the window means and from snapshot to snapshot",
     ),
     ("u-nosnow.png", "u/U0 without snow (cf. Fig. 13)"),
     (
@@ -348,6 +355,7 @@ pub fn next_step(scene: &Scene, criteria: &Criteria, profile: &Path) -> Result<N
             s.cap_time_s
         ))
     } else {
-        Next::RunUntil((t + s.extend_s).min(s.cap_time_s))
+        // On a 1 ns grid, so that 1.2 + 0.2 reads 1.4 in the loop's log, not 1.4000000000000001.
+        Next::RunUntil(((t + s.extend_s).min(s.cap_time_s) * 1e9).round() / 1e9)
     })
 }

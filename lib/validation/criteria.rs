@@ -5,6 +5,7 @@
 //! checkpoint), the criteria are the judgement of a finished run, and changing a tolerance must not
 //! invalidate hours of simulation.
 
+use crate::profile::{StableMeasure, StableRule};
 use crate::scene::SceneError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -52,18 +53,27 @@ pub struct EndPit {
 }
 
 /// (3) A stable state (Sect. 3.5, principle 1): s/s_max changes by less than `tolerance` over
-/// `window_s` of simulated time. The run is continued in steps of `extend_s` until it is stable or
-/// reaches `cap_time_s`.
+/// `window_s` of simulated time, by `measure`. The run is continued in steps of `extend_s` until
+/// it is stable or reaches `cap_time_s`.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StableCriterion {
     pub judgement: Judgement,
     pub tolerance: f64,
     pub window_s: f64,
+    /// `window_mean` (default) or `snapshot` (`crate::profile::stable`).
+    #[serde(default)]
+    pub measure: StableMeasure,
     /// The paper's time to the stable state (Sect. 4.3: "basically stable after 1.0 s").
     pub paper_time_s: f64,
     pub extend_s: f64,
     pub cap_time_s: f64,
+}
+
+impl StableCriterion {
+    pub fn rule(&self) -> StableRule {
+        StableRule::new(self.tolerance, self.window_s, self.measure)
+    }
 }
 
 /// (4) Particles left on the lower roof within `relative_tolerance` of `expected` (Table 3, n_C).
@@ -206,6 +216,14 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("maybe") || e.contains("unknown variant"), "{e}");
+        let text = CASE1.replace("measure = \"window_mean\"", "measure = \"median\"");
+        let e = Criteria::parse(&text, Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("c.toml") && e.contains("median") && e.contains("window_mean"),
+            "{e}"
+        );
         let text = CASE1.replace("[end_pit]", "[end_pit]\ndepth = 3");
         let e = Criteria::parse(&text, Path::new("c.toml"))
             .unwrap_err()

@@ -2,8 +2,8 @@
 //! the expected ones, so the report reads as a table.
 
 use super::criteria::{Criteria, Judgement};
-use crate::profile::detect_stable;
 use crate::profile::recirculation::{Recirculation, Zone};
+use crate::profile::{detect_stable, StableMeasure};
 use serde::Serialize;
 
 /// What the run and the profile stage produced, as the judge needs it.
@@ -226,31 +226,43 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
     let (ok, measured) = match detect_stable(
         &e.evolution_times_s,
         &e.evolution_s_over_smax,
-        s.tolerance,
-        s.window_s,
+        s.rule(),
     ) {
         Err(err) => (false, err.to_string()),
         Ok(st) => {
-            let change = st
-                .final_window_max_change
-                .map_or("window not covered".into(), |v| format!("{v:.3}"));
+            let or_na = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.3}"));
             let when = st.t_stable_s.map_or("not reached".into(), |t| {
                 format!("stable from t = {t:.3} s (paper: {:.1} s)", s.paper_time_s)
             });
-            let or_na = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.3}"));
+            let by_means = format!(
+                "change of the {w} s-averaged s/s_max from the window before: {}",
+                or_na(st.window_mean_change),
+                w = s.window_s
+            );
+            let by_snapshots = format!(
+                "largest change of a snapshot within the last {w} s: {}",
+                or_na(st.snapshot_change),
+                w = s.window_s
+            );
+            let (judged, other) = match st.measure {
+                StableMeasure::WindowMean => (by_means, by_snapshots),
+                StableMeasure::Snapshot => (by_snapshots, by_means),
+            };
             (
                 st.stable_at_end,
                 format!(
-                    "{when}; change of s/s_max over the last {w} s: {change}; run ended at t = {t_end:.3} s (cap {:.2} s). \
-                     Reported, not judged: snapshot-to-snapshot change (median over the last {w} s) {}, \
-                     change of the {w} s-averaged s/s_max from the window before {}",
+                    "{when}; {judged}; run ended at t = {t_end:.3} s (cap {:.2} s). \
+                     Reported, not judged: {other}, snapshot-to-snapshot change (median over the last {w} s) {}",
                     s.cap_time_s,
                     or_na(st.snapshot_noise_floor),
-                    or_na(st.window_mean_change),
                     w = s.window_s,
                 ),
             )
         }
+    };
+    let how = match s.measure {
+        StableMeasure::WindowMean => format!("{} s means", s.window_s),
+        StableMeasure::Snapshot => "snapshots".into(),
     };
     Verdict {
         id: "3",
@@ -258,7 +270,7 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
         status: status(ok, s.judgement),
         measured,
         expected: format!(
-            "s/s_max changes < {:.0} % over {} s",
+            "s/s_max changes < {:.0} % over {} s ({how})",
             100.0 * s.tolerance,
             s.window_s
         ),
@@ -467,10 +479,29 @@ mod tests {
         e.s_over_sd[n - 2] = 1.1;
         e.s_over_sd[n - 1] = 1.1;
         fails(&e, "2");
-        // (3) the last snapshot differs by 10 % in one bin.
+        // (3) still growing: one bin up by 0.1 s_max at 1.1 s and by 0.2 at 1.2 s, so the mean
+        // over (1.0, 1.2] s is 0.15 above the one over (0.8, 1.0] s.
         let mut e = drift();
-        e.evolution_s_over_smax.last_mut().unwrap()[5] += 0.1;
+        let k = e.evolution_s_over_smax.len();
+        e.evolution_s_over_smax[k - 2][5] += 0.1;
+        e.evolution_s_over_smax[k - 1][5] += 0.2;
         fails(&e, "3");
+        // (3) by snapshots, one snapshot 8 % off in one bin fails; by window means (two
+        // snapshots each here) it moves the mean by 0.04 and passes.
+        let mut c3 = case1();
+        c3.stable_state.measure = StableMeasure::Snapshot;
+        let mut e = drift();
+        e.evolution_s_over_smax.last_mut().unwrap()[5] += 0.08;
+        let v = judge(&c3, &e);
+        assert_eq!(v.iter().find(|v| v.id == "3").unwrap().status, Status::Fail);
+        assert_eq!(
+            judge(&case1(), &e)
+                .iter()
+                .find(|v| v.id == "3")
+                .unwrap()
+                .status,
+            Status::Pass
+        );
         // (4) 10 % fewer particles on the roof than Table 3 (moved to removed: balance still exact).
         let mut e = drift();
         e.balance[1].on_roof -= 12_472.0;

@@ -72,12 +72,12 @@ $(OUT)/run/done: $(OUT)/bed.h5 $(OUT)/run/flow0.h5 $(CRITERIA) $(BIN)/snowdrift-
 	  [ "$$t" = done ] && break; \
 	  echo "couple: on to t = $$t s"; \
 	  $(BIN)/snowdrift-couple --scene $(SCENE) --mesh $(OUT)/mesh.h5 --bed $(OUT)/bed.h5 -o $(OUT)/run --resume auto --until $$t || exit $$?; \
-	  $(BIN)/snowdrift-profile --scene $(SCENE) --input $(OUT)/run -o $(OUT)/profile --quiet || exit $$?; \
+	  $(BIN)/snowdrift-profile --scene $(SCENE) --criteria $(CRITERIA) --input $(OUT)/run -o $(OUT)/profile --quiet || exit $$?; \
 	done
 	@touch $@
 
-$(OUT)/profile/metrics.json: $(OUT)/run/done $(BIN)/snowdrift-profile
-	$(BIN)/snowdrift-profile --scene $(SCENE) --input $(OUT)/run -o $(OUT)/profile
+$(OUT)/profile/metrics.json: $(OUT)/run/done $(BIN)/snowdrift-profile $(CRITERIA)
+	$(BIN)/snowdrift-profile --scene $(SCENE) --criteria $(CRITERIA) --input $(OUT)/run -o $(OUT)/profile
 
 # The Eq. (34) sweep (Sect. 3.5.2): short coupled runs of the quick scene on the grid of
 # pipelines/calibrate/quick.toml, then the fit and the compensated speed -> $(CAL_OUT)/calibration.*

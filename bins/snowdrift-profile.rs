@@ -28,6 +28,10 @@ struct Args {
     /// beside the input, when it exists.
     #[arg(long)]
     flow0: Option<PathBuf>,
+    /// The validation's criteria file (pipelines/<scene>.criteria.toml): the stable-state test
+    /// uses its tolerance, window and measure (default: 5 % over 0.2 s, by window means).
+    #[arg(long)]
+    criteria: Option<PathBuf>,
     /// Validate the scene and the inputs, print what would be computed and written, write nothing.
     #[arg(long)]
     dry_run: bool,
@@ -47,6 +51,7 @@ fn main() -> ExitCode {
             input: a.input,
             output: a.output,
             flow0: a.flow0,
+            criteria: a.criteria,
             quiet: a.quiet,
             dry_run: a.dry_run,
         })

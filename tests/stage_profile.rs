@@ -517,6 +517,51 @@ fn stage_profile_run_directory_evolution_and_air() {
         ),
         0
     );
+    // With a criteria file, its stable-state rule is the one used: pipelines/quick.criteria.toml
+    // has a window of 0.005 s. Snapshots 0.1 s apart leave the window before each one empty,
+    // so there is no verdict (rather than a verdict from one snapshot).
+    let out_c = d.join("out-criteria");
+    let criteria =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/quick.criteria.toml");
+    let (code, stdout, stderr) = run(&[
+        "--scene",
+        scene.path.to_str().unwrap(),
+        "--input",
+        run_dir.to_str().unwrap(),
+        "--criteria",
+        criteria.to_str().unwrap(),
+        "-o",
+        out_c.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "stdout {stdout}\nstderr {stderr}");
+    let mc = json(&out_c.join("metrics.json"));
+    assert_eq!(
+        mc["stable"]["window_s"].as_f64(),
+        Some(0.005),
+        "{}",
+        mc["stable"]
+    );
+    assert!(mc["stable"]["final_change"].is_null(), "{}", mc["stable"]);
+    assert_eq!(
+        mc["stable"]["window_mean_history"]
+            .as_array()
+            .map(|a| a.len()),
+        Some(0)
+    );
+    // A criteria file that is not there: exit 2, naming it.
+    let (code, _, stderr) = run(&[
+        "--scene",
+        scene.path.to_str().unwrap(),
+        "--input",
+        run_dir.to_str().unwrap(),
+        "--criteria",
+        "no-such.criteria.toml",
+        "-o",
+        out_c.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("no-such.criteria.toml"), "{stderr}");
     // Fig. 13 maps and the step-box minimum of u/U0 (cell centres average two faces).
     for f in ["u-snow.svg", "u-snow.png", "u-nosnow.svg", "u-nosnow.png"] {
         assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");

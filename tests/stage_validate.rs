@@ -143,8 +143,8 @@ fn a_paper_like_drift_passes_and_the_report_holds_every_criterion() {
         "{md}"
     );
     // The drift appears between the 0.7 s and 0.8 s snapshots. The 0.2 s windows on either side
-    // of 0.9 s (0.8-0.9 and 1.0-1.1 s) are the first pair with the drift in both: stable from
-    // 0.9 s, by window means.
+    // of 0.9 s, (0.7, 0.9] and (0.9, 1.1], are the first pair with the drift in every snapshot
+    // (0.8, 0.9 and 1.0, 1.1): stable from 0.9 s, by window means.
     assert!(md.contains("(0.2 s means)"), "{md}");
     assert!(md.contains("124000 on the roof (-0.6 %)"), "{md}");
     assert!(md.contains("No records"), "empty ladder not said:\n{md}");

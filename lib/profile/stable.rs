@@ -84,7 +84,10 @@ pub struct StableState {
     /// By the judged measure, the earliest time from which the profile stays stable to the end
     /// of the series. `window_mean`: the boundary t between the two windows of the first
     /// comparison from which every later one is below the tolerance (the profile averaged over
-    /// the window after t equals the one averaged over the window before t). `snapshot`: the earliest snapshot t
+    /// the window after t equals the one averaged over the window before t, to the tolerance).
+    /// A drift that stops abruptly at T is placed within a snapshot interval after T; one that
+    /// fades out is placed where its change over a window falls below the tolerance, so the
+    /// time depends on the tolerance. Windows are spans of time, not counts of snapshots. `snapshot`: the earliest snapshot t
     /// such that, for it and every later snapshot t', the snapshots in [t', t' + window] differ
     /// from the one at t' by less than the tolerance (the window after t covered by snapshots).
     pub t_stable_s: Option<f64>,
@@ -161,6 +164,18 @@ pub fn detect_stable(
             "snapshot times must increase strictly".into(),
         ));
     }
+    // A NaN bin would drop out of every max and read as "no change".
+    if let Some(j) = norm
+        .iter()
+        .position(|p| p.len() != norm[0].len() || p.iter().any(|v| !v.is_finite()))
+    {
+        return Err(ProfileError::Input(format!(
+            "profile {j} (t = {} s) has {} bins, the first {}, or a non-finite s/s_max",
+            times[j],
+            norm[j].len(),
+            norm[0].len()
+        )));
+    }
     let series = Series {
         times,
         norm,
@@ -205,9 +220,11 @@ struct Series<'a> {
 }
 
 impl Series<'_> {
-    /// Snapshots that count: a resumed run's first snapshot repeats the state its predecessor
-    /// ended with, a moment later; such a repeat (closer to the one before than half the median
-    /// spacing) is left out, so that it neither weighs twice in a mean nor pulls the floor down.
+    /// Snapshots that count. A run's segment ends with a snapshot off the snapshot grid, often
+    /// one CFD step before the next segment's first grid snapshot; of two snapshots closer than
+    /// half the median spacing only the later counts, so that one moment of the run does not
+    /// weigh twice in a mean or pull the snapshot-to-snapshot floor down, and the run's last
+    /// state always counts.
     fn distinct(&self) -> Vec<bool> {
         let n = self.times.len();
         if n < 2 {
@@ -217,7 +234,7 @@ impl Series<'_> {
         gaps.sort_by(f64::total_cmp);
         let typical = gaps[gaps.len() / 2];
         (0..n)
-            .map(|j| j == 0 || self.times[j] - self.times[j - 1] >= 0.5 * typical)
+            .map(|j| j == n - 1 || self.times[j + 1] - self.times[j] >= 0.5 * typical)
             .collect()
     }
 
@@ -261,24 +278,18 @@ impl Series<'_> {
     }
 
     /// Per snapshot j: the per-bin max of |mean over (t_j - w, t_j] - mean over
-    /// (t_j - 2w, t_j - w]| (None where the series does not cover 2w before t_j, and at a
-    /// repeated snapshot, whose comparison is its predecessor's).
+    /// (t_j - 2w, t_j - w]| (None where the series does not cover 2w before t_j, where a window
+    /// holds no snapshot, and at a snapshot that does not count).
     fn window_mean_changes(&self) -> Vec<Option<f64>> {
         let keep = self.distinct();
-        let n = self.times.len();
-        let mut out: Vec<Option<f64>> = (0..n)
+        (0..self.times.len())
             .map(|j| {
                 keep[j]
                     .then(|| self.window_pair(&keep, j))
                     .flatten()
                     .map(|[a, b]| max_abs_diff(&b.s_over_smax, &a.s_over_smax))
             })
-            .collect();
-        // A repeat as the last snapshot stands for the state its predecessor ended with.
-        if n >= 2 && !keep[n - 1] {
-            out[n - 1] = out[n - 2];
-        }
-        out
+            .collect()
     }
 
     /// The boundary between the windows of the earliest comparison from which every later one
@@ -344,15 +355,17 @@ impl Series<'_> {
         )
     }
 
-    /// (t_j, per-bin max change from snapshot j - 1) for each distinct j > 0.
+    /// (t_j, per-bin max change from the counted snapshot before) for each counted j but the
+    /// first.
     fn step_changes(&self) -> Vec<(f64, f64)> {
         let keep = self.distinct();
-        (1..self.times.len())
-            .filter(|&j| keep[j])
-            .map(|j| {
+        let counted: Vec<usize> = (0..self.times.len()).filter(|&j| keep[j]).collect();
+        counted
+            .windows(2)
+            .map(|w| {
                 (
-                    self.times[j],
-                    max_abs_diff(&self.norm[j], &self.norm[j - 1]),
+                    self.times[w[1]],
+                    max_abs_diff(&self.norm[w[1]], &self.norm[w[0]]),
                 )
             })
             .collect()

@@ -22,6 +22,7 @@ use crate::profile::recirculation::{probe_line, recirculation};
 use crate::profile::{last_window_means, resting_mask, ParticleView, RestRule, RoofStrip};
 use crate::report::{self, FieldMap, LineChart, Series, SeriesKind};
 use crate::scene::{LoadedScene, Scene};
+use crate::validation::criteria::Criteria;
 use std::path::{Path, PathBuf};
 
 /// Stages whose files carry particles on the roof.
@@ -38,6 +39,9 @@ pub struct ProfileOptions {
     pub input: PathBuf,
     pub output: PathBuf,
     pub flow0: Option<PathBuf>,
+    /// The validation's criteria file: its stable-state rule (tolerance, window, measure)
+    /// replaces the default 5 % over 0.2 s by window means in metrics.json and the figures.
+    pub criteria: Option<PathBuf>,
     pub quiet: bool,
     pub dry_run: bool,
 }
@@ -309,7 +313,13 @@ impl Drop for Staging {
 /// The stage: returns the files written (empty for a dry run).
 pub fn run(o: &ProfileOptions) -> Result<Vec<PathBuf>, StageError> {
     let scene = Scene::load(&o.scene)?;
-    let cfg = config_from_scene(&scene.scene);
+    let mut cfg = config_from_scene(&scene.scene);
+    if let Some(path) = &o.criteria {
+        let rule = Criteria::load(path)?.stable_state.rule();
+        cfg.stable_tolerance = rule.tolerance;
+        cfg.stable_window_s = rule.window_s;
+        cfg.stable_measure = rule.measure;
+    }
     let files = input_files(&o.input)?;
     let mut snaps = Vec::with_capacity(files.len());
     for f in &files {

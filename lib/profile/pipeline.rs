@@ -104,6 +104,22 @@ pub struct ProfileConfig {
 }
 
 impl ProfileConfig {
+    /// The stable-state rule of the three `stable_*` keys.
+    pub fn stable_rule(&self) -> StableRule {
+        StableRule::new(
+            self.stable_tolerance,
+            self.stable_window_s,
+            self.stable_measure,
+        )
+    }
+
+    /// Set the three `stable_*` keys from a rule (a criteria file's).
+    pub fn set_stable_rule(&mut self, rule: StableRule) {
+        self.stable_tolerance = rule.tolerance;
+        self.stable_window_s = rule.window_s;
+        self.stable_measure = rule.measure;
+    }
+
     /// The project's Case 1 roof (DESIGN §3): windward wall 8 m from the inlet, lower roof
     /// 2.7 m at 0.9 m, step 0.9 m to a 1.8 m upper roof, slab 11 mm, h0 0.1 m. Code shapes for a
     /// ground load of 1.0 kN/m^2 (our choice; the paper gives none), ASCE 7-16 and EN 1991-1-3.
@@ -279,18 +295,7 @@ pub fn analyse(
         })
         .collect();
     let last = &profiles[profiles.len() - 1].1;
-    let metrics = profile_metrics(
-        last,
-        cfg.h0_m,
-        s_d,
-        &snaps,
-        cfg.end_bins,
-        StableRule::new(
-            cfg.stable_tolerance,
-            cfg.stable_window_s,
-            cfg.stable_measure,
-        ),
-    )?;
+    let metrics = profile_metrics(last, cfg.h0_m, s_d, &snaps, cfg.end_bins, cfg.stable_rule())?;
     let initial_mean = (cfg.h0_m > 0.0).then(|| {
         let s = &profiles[0].1.s_volume_m;
         s.iter().sum::<f64>() / s.len() as f64 / cfg.h0_m

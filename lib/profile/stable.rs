@@ -36,6 +36,14 @@ impl StableMeasure {
             StableMeasure::Snapshot => "snapshot",
         }
     }
+
+    /// Simulated time a series must cover before the measure gives a verdict [s].
+    pub fn span_needed_s(self, window_s: f64) -> f64 {
+        match self {
+            StableMeasure::WindowMean => 2.0 * window_s,
+            StableMeasure::Snapshot => window_s,
+        }
+    }
 }
 
 /// Criterion (3)'s rule: the tolerance on the change of s/s_max in any bin, the window it is
@@ -87,9 +95,10 @@ pub struct StableState {
     /// the window after t equals the one averaged over the window before t, to the tolerance).
     /// A drift that stops abruptly at T is placed within a snapshot interval after T; one that
     /// fades out is placed where its change over a window falls below the tolerance, so the
-    /// time depends on the tolerance. Windows are spans of time, not counts of snapshots. `snapshot`: the earliest snapshot t
-    /// such that, for it and every later snapshot t', the snapshots in [t', t' + window] differ
-    /// from the one at t' by less than the tolerance (the window after t covered by snapshots).
+    /// time depends on the tolerance. Windows are spans of time, not counts of snapshots.
+    /// `snapshot`: the earliest snapshot t such that, for it and every later snapshot t', the
+    /// snapshots in [t', t' + window] differ from the one at t' by less than the tolerance (the
+    /// window after t covered by snapshots).
     pub t_stable_s: Option<f64>,
     /// The judged measure over the last window of the series (None if the series is too short:
     /// two windows for `window_mean`, one for `snapshot`).
@@ -113,6 +122,28 @@ pub struct StableState {
     pub snapshot_step_history: Vec<(f64, f64)>,
 }
 
+impl StableState {
+    /// The judged measure's figure and the other measure's, each as "what it compares: value"
+    /// to `digits` decimals, for reports and logs.
+    pub fn describe(&self, digits: usize) -> (String, String) {
+        let or_na = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.digits$}"));
+        let by_means = format!(
+            "change of the {w} s-averaged s/s_max from the window before: {}",
+            or_na(self.window_mean_change),
+            w = self.window_s
+        );
+        let by_snapshots = format!(
+            "largest change of a snapshot within the last {w} s: {}",
+            or_na(self.snapshot_change),
+            w = self.window_s
+        );
+        match self.measure {
+            StableMeasure::WindowMean => (by_means, by_snapshots),
+            StableMeasure::Snapshot => (by_snapshots, by_means),
+        }
+    }
+}
+
 /// s/s_max averaged over the snapshots in (from_s, to_s].
 #[derive(Clone, Debug, PartialEq)]
 pub struct WindowMean {
@@ -132,13 +163,7 @@ pub fn last_window_means(
     if n == 0 || norm.len() != n {
         return None;
     }
-    let series = Series {
-        times,
-        norm,
-        window_s,
-        eps: 1e-9 * window_s.max(1.0),
-    };
-    series.window_pair(&series.distinct(), n - 1)
+    Series::new(times, norm, window_s).window_pair(n - 1)
 }
 
 /// Stable-state test on s/s_max profiles `norm[j]` at `times[j]` (strictly increasing).
@@ -176,14 +201,9 @@ pub fn detect_stable(
             norm[0].len()
         )));
     }
-    let series = Series {
-        times,
-        norm,
-        window_s,
-        // Float slack so that snapshots every 0.05 s cover a 0.2 s window exactly.
-        eps: 1e-9 * window_s.max(1.0),
-    };
+    let series = Series::new(times, norm, window_s);
     let means = series.window_mean_changes();
+    let steps = series.step_changes();
     let window_mean_change = means.last().copied().flatten();
     let snapshot_change = series.snapshot_final_change();
     let (t_stable_s, final_change) = match measure {
@@ -201,14 +221,14 @@ pub fn detect_stable(
         final_change,
         stable_at_end: final_change.is_some_and(|c| c < tolerance),
         snapshot_change,
-        snapshot_noise_floor: series.noise_floor(),
+        snapshot_noise_floor: series.noise_floor(&steps),
         window_mean_change,
         window_mean_history: times
             .iter()
             .zip(&means)
             .filter_map(|(&t, c)| c.map(|c| (t, c)))
             .collect(),
-        snapshot_step_history: series.step_changes(),
+        snapshot_step_history: steps,
     })
 }
 
@@ -216,32 +236,44 @@ struct Series<'a> {
     times: &'a [f64],
     norm: &'a [Vec<f64>],
     window_s: f64,
+    /// Float slack so that snapshots every 0.05 s cover a 0.2 s window exactly.
     eps: f64,
+    /// Snapshots that count (see [`counted`]).
+    keep: Vec<bool>,
 }
 
-impl Series<'_> {
-    /// Snapshots that count. A run's segment ends with a snapshot off the snapshot grid, often
-    /// one CFD step before the next segment's first grid snapshot; of two snapshots closer than
-    /// half the median spacing only the later counts, so that one moment of the run does not
-    /// weigh twice in a mean or pull the snapshot-to-snapshot floor down, and the run's last
-    /// state always counts.
-    fn distinct(&self) -> Vec<bool> {
-        let n = self.times.len();
-        if n < 2 {
-            return vec![true; n];
+/// Snapshots that count. A run's segment ends with a snapshot off the snapshot grid, often one
+/// CFD step before the next segment's first grid snapshot; of two snapshots closer than half the
+/// median spacing only the later counts, so that one moment of the run does not weigh twice in
+/// a mean or pull the snapshot-to-snapshot floor down, and the run's last state always counts.
+fn counted(times: &[f64]) -> Vec<bool> {
+    let n = times.len();
+    if n < 2 {
+        return vec![true; n];
+    }
+    let mut gaps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    gaps.sort_by(f64::total_cmp);
+    let typical = gaps[gaps.len() / 2];
+    (0..n)
+        .map(|j| j == n - 1 || times[j + 1] - times[j] >= 0.5 * typical)
+        .collect()
+}
+
+impl<'a> Series<'a> {
+    fn new(times: &'a [f64], norm: &'a [Vec<f64>], window_s: f64) -> Self {
+        Self {
+            times,
+            norm,
+            window_s,
+            eps: 1e-9 * window_s.max(1.0),
+            keep: counted(times),
         }
-        let mut gaps: Vec<f64> = self.times.windows(2).map(|w| w[1] - w[0]).collect();
-        gaps.sort_by(f64::total_cmp);
-        let typical = gaps[gaps.len() / 2];
-        (0..n)
-            .map(|j| j == n - 1 || self.times[j + 1] - self.times[j] >= 0.5 * typical)
-            .collect()
     }
 
-    /// Mean of the distinct profiles with lo < t <= hi (None if there is none).
-    fn mean(&self, keep: &[bool], lo: f64, hi: f64) -> Option<Vec<f64>> {
+    /// Mean of the counted profiles with lo < t <= hi (None if there is none).
+    fn mean(&self, lo: f64, hi: f64) -> Option<Vec<f64>> {
         let rows: Vec<usize> = (0..self.times.len())
-            .filter(|&j| keep[j] && self.times[j] > lo && self.times[j] <= hi)
+            .filter(|&j| self.keep[j] && self.times[j] > lo && self.times[j] <= hi)
             .collect();
         let first = *rows.first()?;
         let mut m = vec![0.0; self.norm[first].len()];
@@ -255,14 +287,14 @@ impl Series<'_> {
 
     /// The two windows ending at snapshot j, earlier first, where the series covers 2w before
     /// t_j: ((lo, hi], mean) each.
-    fn window_pair(&self, keep: &[bool], j: usize) -> Option<[WindowMean; 2]> {
+    fn window_pair(&self, j: usize) -> Option<[WindowMean; 2]> {
         let (times, w, eps) = (self.times, self.window_s, self.eps);
         if times[j] - times[0] < 2.0 * w - eps {
             return None;
         }
         let t1 = times[j] - w + eps;
-        let last = self.mean(keep, t1, times[j])?;
-        let before = self.mean(keep, t1 - w, t1)?;
+        let last = self.mean(t1, times[j])?;
+        let before = self.mean(t1 - w, t1)?;
         Some([
             WindowMean {
                 from_s: times[j] - 2.0 * w,
@@ -281,11 +313,10 @@ impl Series<'_> {
     /// (t_j - 2w, t_j - w]| (None where the series does not cover 2w before t_j, where a window
     /// holds no snapshot, and at a snapshot that does not count).
     fn window_mean_changes(&self) -> Vec<Option<f64>> {
-        let keep = self.distinct();
         (0..self.times.len())
             .map(|j| {
-                keep[j]
-                    .then(|| self.window_pair(&keep, j))
+                self.keep[j]
+                    .then(|| self.window_pair(j))
                     .flatten()
                     .map(|[a, b]| max_abs_diff(&b.s_over_smax, &a.s_over_smax))
             })
@@ -295,9 +326,8 @@ impl Series<'_> {
     /// The boundary between the windows of the earliest comparison from which every later one
     /// is quiet.
     fn window_mean_stable_from(&self, changes: &[Option<f64>], tolerance: f64) -> Option<f64> {
-        let keep = self.distinct();
         let mut from = None;
-        for j in (0..changes.len()).rev().filter(|&j| keep[j]) {
+        for j in (0..changes.len()).rev().filter(|&j| self.keep[j]) {
             match changes[j] {
                 Some(c) if c < tolerance => from = Some(self.times[j] - self.window_s),
                 _ => break,
@@ -358,8 +388,7 @@ impl Series<'_> {
     /// (t_j, per-bin max change from the counted snapshot before) for each counted j but the
     /// first.
     fn step_changes(&self) -> Vec<(f64, f64)> {
-        let keep = self.distinct();
-        let counted: Vec<usize> = (0..self.times.len()).filter(|&j| keep[j]).collect();
+        let counted: Vec<usize> = (0..self.times.len()).filter(|&j| self.keep[j]).collect();
         counted
             .windows(2)
             .map(|w| {
@@ -371,17 +400,13 @@ impl Series<'_> {
             .collect()
     }
 
-    /// Median over consecutive distinct pairs ending in the last window (times > t_end - window)
-    /// of the per-bin max change.
-    fn noise_floor(&self) -> Option<f64> {
-        let (times, n) = (self.times, self.times.len());
-        if n < 2 {
-            return None;
-        }
-        let t_from = times[n - 1] - self.window_s + self.eps;
-        let mut changes: Vec<f64> = self
-            .step_changes()
-            .into_iter()
+    /// Median, over the steps between counted snapshots (`steps`, from [`Self::step_changes`])
+    /// ending in the last window (times > t_end - window), of the per-bin max change.
+    fn noise_floor(&self, steps: &[(f64, f64)]) -> Option<f64> {
+        let t_from = *self.times.last()? - self.window_s + self.eps;
+        let mut changes: Vec<f64> = steps
+            .iter()
+            .copied()
             .filter(|&(t, _)| t > t_from)
             .map(|(_, c)| c)
             .collect();

@@ -315,10 +315,7 @@ pub fn run(o: &ProfileOptions) -> Result<Vec<PathBuf>, StageError> {
     let scene = Scene::load(&o.scene)?;
     let mut cfg = config_from_scene(&scene.scene);
     if let Some(path) = &o.criteria {
-        let rule = Criteria::load(path)?.stable_state.rule();
-        cfg.stable_tolerance = rule.tolerance;
-        cfg.stable_window_s = rule.window_s;
-        cfg.stable_measure = rule.measure;
+        cfg.set_stable_rule(Criteria::load(path)?.stable_state.rule());
     }
     let files = input_files(&o.input)?;
     let mut snaps = Vec::with_capacity(files.len());

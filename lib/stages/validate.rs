@@ -188,28 +188,20 @@ fn stable_in(
         crate::profile::detect_stable(&m.evolution_times_s, &m.evolution_s_over_smax, s.rule())
             .map_err(|e| bad(&profile.join("metrics.json"), e))?;
     let t = m.evolution_times_s.last().copied().unwrap_or(0.0);
-    let or_na = |v: Option<f64>| v.map_or("n/a".into(), |v| format!("{v:.4}"));
-    let w = s.window_s;
     let text = match st.final_change {
-        Some(c) => format!(
-            "t = {t:.4} s: {} {c:.4} (tolerance {}; beside it: largest change of a snapshot within the last {w} s {}, snapshot to snapshot {})",
-            match st.measure {
-                crate::profile::StableMeasure::WindowMean => format!(
-                    "s/s_max averaged over the last {w} s differs from its average over the {w} s before by"
-                ),
-                crate::profile::StableMeasure::Snapshot =>
-                    format!("s/s_max changed within the last {w} s by"),
-            },
-            s.tolerance,
-            or_na(st.snapshot_change),
-            or_na(st.snapshot_noise_floor),
-        ),
+        Some(_) => {
+            let (judged, other) = st.describe(4);
+            let floor = st
+                .snapshot_noise_floor
+                .map_or("n/a".into(), |v| format!("{v:.4}"));
+            format!(
+                "t = {t:.4} s: {judged} (tolerance {}); beside it: {other}, snapshot to snapshot {floor}",
+                s.tolerance
+            )
+        }
         None => format!(
             "t = {t:.4} s: no verdict yet: the snapshots do not cover the {} s the {} measure needs, or a window holds none",
-            match st.measure {
-                crate::profile::StableMeasure::WindowMean => 2.0 * s.window_s,
-                crate::profile::StableMeasure::Snapshot => s.window_s,
-            },
+            st.measure.span_needed_s(s.window_s),
             st.measure.name()
         ),
     };

@@ -234,20 +234,7 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
             let when = st.t_stable_s.map_or("not reached".into(), |t| {
                 format!("stable from t = {t:.3} s (paper: {:.1} s)", s.paper_time_s)
             });
-            let by_means = format!(
-                "change of the {w} s-averaged s/s_max from the window before: {}",
-                or_na(st.window_mean_change),
-                w = s.window_s
-            );
-            let by_snapshots = format!(
-                "largest change of a snapshot within the last {w} s: {}",
-                or_na(st.snapshot_change),
-                w = s.window_s
-            );
-            let (judged, other) = match st.measure {
-                StableMeasure::WindowMean => (by_means, by_snapshots),
-                StableMeasure::Snapshot => (by_snapshots, by_means),
-            };
+            let (judged, other) = st.describe(3);
             (
                 st.stable_at_end,
                 format!(

@@ -7,8 +7,8 @@ use snowdrift::profile::codes::{
 use snowdrift::profile::metrics::{profile_metrics, write_metrics_json};
 use snowdrift::profile::output::{plot_evolution, plot_profile, write_profile_csv};
 use snowdrift::profile::{
-    depth_profile, detect_stable, last_window_means, DepthOptions, ParticleView, RestRule,
-    RoofStrip, Snapshot, StableMeasure, StableRule,
+    depth_profile, detect_stable, last_window_means, split_trend, DepthOptions, Hindrance,
+    ParticleView, RestRule, RoofStrip, Snapshot, StableMeasure, StableRule,
 };
 use std::f64::consts::PI;
 
@@ -37,6 +37,28 @@ fn noise(seed: &mut u64, a: f64) -> f64 {
         .wrapping_mul(6_364_136_223_846_793_005)
         .wrapping_add(1_442_695_040_888_963_407);
     a * (2.0 * ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 1.0)
+}
+
+/// A fixed profile of 30 bins (0.3 rising by 0.02 per bin) under uniform noise of +-`a` per bin
+/// and snapshot.
+fn noisy_fixed_profile(ts: &[f64], mut seed: u64, a: f64) -> Vec<Vec<f64>> {
+    let base: Vec<f64> = (0..30).map(|b| 0.3 + 0.02 * b as f64).collect();
+    ts.iter()
+        .map(|_| base.iter().map(|v| v + noise(&mut seed, a)).collect())
+        .collect()
+}
+
+/// `profiles` with bin `bin` growing by `rate` per second.
+fn with_growing_bin(profiles: &[Vec<f64>], ts: &[f64], bin: usize, rate: f64) -> Vec<Vec<f64>> {
+    profiles
+        .iter()
+        .zip(ts)
+        .map(|(p, &t)| {
+            let mut p = p.clone();
+            p[bin] += rate * t;
+            p
+        })
+        .collect()
 }
 
 #[test]
@@ -173,12 +195,7 @@ fn profile_stable_window_mean_measure_synthetic() {
     // A fixed profile of 30 bins under uniform noise of +-0.04 per bin and snapshot (the Case 1
     // runs show 0.05-0.07 from one snapshot to the next). One snapshot to the next differs by
     // up to 0.08 in some bin; window means of 4 by about 0.04 at most.
-    let base: Vec<f64> = (0..30).map(|b| 0.3 + 0.02 * b as f64).collect();
-    let mut seed = 2016;
-    let noisy: Vec<Vec<f64>> = ts
-        .iter()
-        .map(|_| base.iter().map(|v| v + noise(&mut seed, 0.04)).collect())
-        .collect();
+    let noisy = noisy_fixed_profile(&ts, 2016, 0.04);
     let by_mean = detect_stable(&ts, &noisy, mean_rule(0.05)).unwrap();
     let by_snap = detect_stable(&ts, &noisy, snapshot_rule(0.05)).unwrap();
     println!("stationary, noise +-0.04: window_mean {by_mean:?}\nsnapshot {by_snap:?}");
@@ -188,15 +205,7 @@ fn profile_stable_window_mean_measure_synthetic() {
     assert!(by_mean.snapshot_noise_floor.unwrap() > 0.05);
 
     // The same noise on a bin growing at 0.5 per second: about 0.1 between window means.
-    let growing: Vec<Vec<f64>> = noisy
-        .iter()
-        .zip(&ts)
-        .map(|(p, &t)| {
-            let mut p = p.clone();
-            p[5] += 0.5 * t;
-            p
-        })
-        .collect();
+    let growing = with_growing_bin(&noisy, &ts, 5, 0.5);
     let st = detect_stable(&ts, &growing, mean_rule(0.05)).unwrap();
     println!("growing under the same noise: {st:?}");
     assert!(!st.stable_at_end && (st.final_change.unwrap() - 0.1).abs() < 0.03);
@@ -294,6 +303,74 @@ const D: f64 = 0.003;
 const R: f64 = D / 2.0;
 
 /// Lattice bed of the drift shape at time fraction `f` (0 = flat h0, 1 = final drift).
+#[test]
+fn profile_trend_split_synthetic() {
+    // A bin growing at exactly 0.5 per second: the trend is 0.5 x 0.2 per window, nothing is
+    // left about it, over the last five windows (0.25-1.2 s, 20 snapshots).
+    let ts = times(25, 0.05);
+    let tr = split_trend(&ts, &series(&ts, 0.5, 10.0), 0.2).unwrap();
+    println!("ramp: {tr:?}");
+    assert!((tr.trend_per_window - 0.1).abs() < 1e-12 && tr.trend_bin == 0);
+    assert!(tr.fluctuation_floor < 1e-12 && tr.residual_rms < 1e-12);
+    assert_eq!(tr.snapshots, 20);
+    assert!((tr.from_s - 0.25).abs() < 1e-9 && (tr.to_s - 1.2).abs() < 1e-9);
+    assert_eq!(tr.hindrance(0.05), Hindrance::Growing);
+    assert!(tr.describe(0.05, 0.2, None).contains("still changing"));
+
+    // A fixed profile of 30 bins under uniform noise of +-0.04 (s.d. 0.023) to 3 s. The slope
+    // of 20 snapshots over 0.95 s scatters by 0.018 per second, 0.004 per window: the trend
+    // stays near nil. The residual is the noise, and its window-mean floor the median of what
+    // the window-mean measure itself gives this stationary series over the same span.
+    let ts = times(61, 0.05);
+    let noisy = noisy_fixed_profile(&ts, 1997, 0.04);
+    let still = split_trend(&ts, &noisy, 0.2).unwrap();
+    println!("stationary, noise +-0.04: {still:?}");
+    assert!(still.trend_per_window < 0.015, "{still:?}");
+    assert!((still.residual_rms - 0.04 / 3f64.sqrt()).abs() < 0.004);
+    let st = detect_stable(&ts, &noisy, mean_rule(0.05)).unwrap();
+    assert_eq!(st.trend.as_ref(), Some(&still));
+    let mut by_means: Vec<f64> = st
+        .window_mean_history
+        .iter()
+        .filter(|&&(t, _)| t > 2.0 - 1e-9)
+        .map(|&(_, c)| c)
+        .collect();
+    by_means.sort_by(f64::total_cmp);
+    let median = by_means[by_means.len() / 2];
+    assert!(
+        (still.fluctuation_floor - median).abs() < 0.25 * median,
+        "floor {} against the window-mean median {median}",
+        still.fluctuation_floor
+    );
+    // Against a tolerance below its floor, only more grains per bin would pass it.
+    assert_eq!(still.hindrance(0.03), Hindrance::Fluctuating);
+    assert!(still.describe(0.03, 0.2, None).contains("will not pass"));
+    assert_eq!(still.hindrance(0.08), Hindrance::Neither);
+
+    // The same noise on bin 5 growing at 0.5 per second. Least squares is linear, so the
+    // residuals are the noise's to rounding: the same floor and r.m.s., and a trend of
+    // 0.1 per window plus the noise's slope in that bin.
+    let growing = with_growing_bin(&noisy, &ts, 5, 0.5);
+    let grow = split_trend(&ts, &growing, 0.2).unwrap();
+    println!("growing under the same noise: {grow:?}");
+    assert_eq!(grow.trend_bin, 5);
+    assert!((grow.trend_per_window - 0.1).abs() < 0.015);
+    assert!((grow.fluctuation_floor - still.fluctuation_floor).abs() < 1e-12);
+    assert!((grow.residual_rms - still.residual_rms).abs() < 1e-12);
+    let x: Vec<f64> = (0..30).map(|b| 0.05 + 0.1 * b as f64).collect();
+    assert!(grow.describe(0.05, 0.2, Some(&x)).contains("x/H 0.55"));
+
+    // Shorter than two windows: nothing to split.
+    let short = times(8, 0.05);
+    assert!(split_trend(&short, &series(&short, 0.5, 10.0), 0.2).is_none());
+    assert!(
+        detect_stable(&short, &series(&short, 0.5, 10.0), mean_rule(0.05))
+            .unwrap()
+            .trend
+            .is_none()
+    );
+}
+
 fn drift_bed(s: &RoofStrip, h0: f64, f: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
     let final_h = |xr: f64| {
         let xh = xr / s.h_m;

@@ -146,6 +146,10 @@ fn a_paper_like_drift_passes_and_the_report_holds_every_criterion() {
     // of 0.9 s, (0.7, 0.9] and (0.9, 1.1], are the first pair with the drift in every snapshot
     // (0.8, 0.9 and 1.0, 1.1): stable from 0.9 s, by window means.
     assert!(md.contains("(0.2 s means)"), "{md}");
+    assert!(
+        !md.contains("Why not"),
+        "a passing (3) needs no diagnosis:\n{md}"
+    );
     assert!(md.contains("124000 on the roof (-0.6 %)"), "{md}");
     assert!(md.contains("No records"), "empty ladder not said:\n{md}");
     let json: serde_json::Value =
@@ -170,6 +174,39 @@ fn a_failed_criterion_exits_1_and_is_named() {
     assert!(
         md.contains("## Result: FAIL (2 of the required criteria: 4, 5)"),
         "{md}"
+    );
+}
+
+#[test]
+fn a_drift_still_growing_fails_3_and_the_report_says_why() {
+    let d = tmpdir("growing");
+    write_run(&d, 1.2, 124_000, -0.05);
+    // Bin 12 (x/H 1.25) grows by 0.5 s/s_max per second to the end: 0.1 per 0.2 s window.
+    let times: Vec<f64> = (0..=12).map(|j| 0.1 * j as f64).collect();
+    let evo: Vec<Vec<f64>> = times
+        .iter()
+        .map(|&t| {
+            let mut p = vec![0.6; 30];
+            p[29] = 1.0;
+            p[12] = 0.2 + 0.5 * t;
+            p
+        })
+        .collect();
+    let metrics = serde_json::json!({
+        "end_bins": 2,
+        "x_over_h": (0..30).map(|j| 0.05 + 0.1 * j as f64).collect::<Vec<_>>(),
+        "evolution_times_s": times,
+        "evolution_s_over_smax": evo,
+    });
+    std::fs::write(d.join("profile/metrics.json"), metrics.to_string()).unwrap();
+    let o = report(&d);
+    assert_eq!(o.status.code(), Some(1));
+    let md = std::fs::read_to_string(d.join("validation/report.md")).unwrap();
+    let row = md.lines().find(|l| l.starts_with("| 3 |")).unwrap();
+    assert!(row.contains("**FAIL**") && row.contains("Why not"), "{row}");
+    assert!(
+        row.contains("0.100 per 0.2 s at most (x/H 1.25)") && row.contains("still changing"),
+        "{row}"
     );
 }
 

@@ -15,6 +15,7 @@ pub mod recirculation;
 pub mod resting;
 pub mod sphere;
 pub mod stable;
+pub mod trend;
 
 pub use depth::{depth_profile, DepthOptions, DepthProfile, RoofStrip};
 pub use load::{load_dem_kn_m2, load_real_kn_m2, G_M_S2};
@@ -23,6 +24,7 @@ pub use resting::{resting_mask, speeds_from_velocity, ParticleView, RestRule};
 pub use stable::{
     detect_stable, last_window_means, StableMeasure, StableRule, StableState, WindowMean,
 };
+pub use trend::{split_trend, Hindrance, TrendSplit};
 
 /// Bad input to a profile computation; the message names the quantity.
 #[derive(Debug, thiserror::Error)]

@@ -14,6 +14,7 @@
 //!   Its floor is the snapshot-to-snapshot noise, which on the 0.09 m bins of Case 1 is 0.05-0.07
 //!   of s_max: at or above a 5 % tolerance, so it fails profiles that no longer change.
 
+use super::trend::{split_trend, TrendSplit};
 use super::ProfileError;
 use serde::{Deserialize, Serialize};
 
@@ -120,6 +121,9 @@ pub struct StableState {
     pub window_mean_history: Vec<(f64, f64)>,
     /// The largest per-bin change from each distinct snapshot to the one before: (t, change).
     pub snapshot_step_history: Vec<(f64, f64)>,
+    /// The last windows split into trend and fluctuation (`super::trend`), to say what keeps the
+    /// profile from passing; None on a series shorter than two windows.
+    pub trend: Option<TrendSplit>,
 }
 
 impl StableState {
@@ -229,6 +233,7 @@ pub fn detect_stable(
             .filter_map(|(&t, c)| c.map(|c| (t, c)))
             .collect(),
         snapshot_step_history: steps,
+        trend: split_trend(times, norm, window_s),
     })
 }
 
@@ -246,7 +251,7 @@ struct Series<'a> {
 /// CFD step before the next segment's first grid snapshot; of two snapshots closer than half the
 /// median spacing only the later counts, so that one moment of the run does not weigh twice in
 /// a mean or pull the snapshot-to-snapshot floor down, and the run's last state always counts.
-fn counted(times: &[f64]) -> Vec<bool> {
+pub(crate) fn counted(times: &[f64]) -> Vec<bool> {
     let n = times.len();
     if n < 2 {
         return vec![true; n];

@@ -45,6 +45,10 @@ fn read(path: &Path) -> Result<String, StageError> {
 #[derive(Deserialize)]
 struct Metrics {
     end_bins: usize,
+    /// Optional, so that another program's metrics.json without it still reads: only the
+    /// trend's bin is named by it.
+    #[serde(default)]
+    x_over_h: Vec<f64>,
     evolution_times_s: Vec<f64>,
     evolution_s_over_smax: Vec<Vec<f64>>,
 }
@@ -194,8 +198,19 @@ fn stable_in(
             let floor = st
                 .snapshot_noise_floor
                 .map_or("n/a".into(), |v| format!("{v:.4}"));
+            let why = match (&st.trend, st.stable_at_end) {
+                (Some(tr), false) => format!(
+                    "; {}",
+                    tr.describe(
+                        s.tolerance,
+                        s.window_s,
+                        (!m.x_over_h.is_empty()).then_some(&m.x_over_h[..])
+                    )
+                ),
+                _ => String::new(),
+            };
             format!(
-                "t = {t:.4} s: {judged} (tolerance {}); beside it: {other}, snapshot to snapshot {floor}",
+                "t = {t:.4} s: {judged} (tolerance {}); beside it: {other}, snapshot to snapshot {floor}{why}",
                 s.tolerance
             )
         }

@@ -235,11 +235,18 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
                 format!("stable from t = {t:.3} s (paper: {:.1} s)", s.paper_time_s)
             });
             let (judged, other) = st.describe(3);
+            let why = match (&st.trend, st.stable_at_end) {
+                (Some(tr), false) => format!(
+                    ". Why not: {}",
+                    tr.describe(s.tolerance, s.window_s, Some(&e.x_over_h))
+                ),
+                _ => String::new(),
+            };
             (
                 st.stable_at_end,
                 format!(
                     "{when}; {judged}; run ended at t = {t_end:.3} s (cap {:.2} s). \
-                     Reported, not judged: {other}, snapshot-to-snapshot change (median over the last {w} s) {}",
+                     Reported, not judged: {other}, snapshot-to-snapshot change (median over the last {w} s) {}{why}",
                     s.cap_time_s,
                     or_na(st.snapshot_noise_floor),
                     w = s.window_s,

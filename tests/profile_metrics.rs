@@ -302,54 +302,82 @@ fn profile_stable_noise_floor_and_window_mean() {
 const D: f64 = 0.003;
 const R: f64 = D / 2.0;
 
-/// Lattice bed of the drift shape at time fraction `f` (0 = flat h0, 1 = final drift).
 #[test]
 fn profile_trend_split_synthetic() {
     // A bin growing at exactly 0.5 per second: the trend is 0.5 x 0.2 per window, nothing is
-    // left about it, over the last five windows (0.25-1.2 s, 20 snapshots).
+    // left about it, over the last five windows (0.25-1.2 s, 20 snapshots, 4 window pairs).
     let ts = times(25, 0.05);
     let tr = split_trend(&ts, &series(&ts, 0.5, 10.0), 0.2).unwrap();
     println!("ramp: {tr:?}");
     assert!((tr.trend_per_window - 0.1).abs() < 1e-12 && tr.trend_bin == 0);
     assert!(tr.fluctuation_floor < 1e-12 && tr.residual_rms < 1e-12);
+    assert_eq!(tr.fluctuation_changes.len(), 4);
     assert_eq!(tr.snapshots, 20);
     assert!((tr.from_s - 0.25).abs() < 1e-9 && (tr.to_s - 1.2).abs() < 1e-9);
     assert_eq!(tr.hindrance(0.05), Hindrance::Growing);
-    assert!(tr.describe(0.05, 0.2, None).contains("still changing"));
+    assert!(tr
+        .describe(0.05, 0.2, None, 3)
+        .contains("still changing: running on may pass"));
+
+    // The series must cover the five windows: to 0.95 s it does not, to 1.0 s it does.
+    assert!(split_trend(&ts[..20], &series(&ts[..20], 0.5, 10.0), 0.2).is_none());
+    assert_eq!(
+        split_trend(&ts[..21], &series(&ts[..21], 0.5, 10.0), 0.2)
+            .unwrap()
+            .snapshots,
+        20
+    );
+
+    // Snapshots on the 0.05 s grid to 3.0 s: bin 0 grows at 0.5 per second, bin 1 is a square
+    // wave of +-a flipping with each 0.2 s window back from the end (+ - + - +: symmetric, so no
+    // slope, mean a/5). Its residuals' window means differ by exactly 2a in every pair, if and
+    // only if every snapshot falls in its own window.
+    let ts = times(61, 0.05);
+    let a = 0.03;
+    let wave: Vec<Vec<f64>> = (0..ts.len())
+        .map(|j| {
+            let window_back = (60 - j) / 4; // snapshots 60 - 4k .. 57 - 4k: window k
+            let sign = if window_back % 2 == 0 { 1.0 } else { -1.0 };
+            vec![0.2 + 0.5 * ts[j], 0.6 + sign * a, 1.0]
+        })
+        .collect();
+    let tr = split_trend(&ts, &wave, 0.2).unwrap();
+    println!("square wave on a ramp: {tr:?}");
+    assert_eq!(tr.fluctuation_changes.len(), 4);
+    for c in &tr.fluctuation_changes {
+        assert!((c - 2.0 * a).abs() < 1e-12, "{tr:?}");
+    }
+    assert!((tr.trend_per_window - 0.1).abs() < 1e-12 && tr.trend_bin == 0);
+    assert_eq!(tr.hindrance(0.05), Hindrance::GrowingAndFluctuating);
+    assert_eq!(tr.hindrance(0.07), Hindrance::Growing);
 
     // A fixed profile of 30 bins under uniform noise of +-0.04 (s.d. 0.023) to 3 s. The slope
-    // of 20 snapshots over 0.95 s scatters by 0.018 per second, 0.004 per window: the trend
-    // stays near nil. The residual is the noise, and its window-mean floor the median of what
-    // the window-mean measure itself gives this stationary series over the same span.
-    let ts = times(61, 0.05);
+    // of 20 snapshots over 0.95 s (sum of squared time offsets 1.6625 s^2) scatters by
+    // 0.023 / 1.29 = 0.018 per second, 0.0036 per window: that is the standard error, and the
+    // largest of 30 slopes stays below 0.015. Window means of 4 differ by 0.023 x sqrt(2/4) =
+    // 0.0163 per bin; the largest of 30 such half-normal differences has a median of 2.27 of
+    // that, 0.037 (0.035 for residuals, which keep 18 of 20 degrees of freedom): the floor, as a
+    // median of 4, within 0.01 of it.
     let noisy = noisy_fixed_profile(&ts, 1997, 0.04);
     let still = split_trend(&ts, &noisy, 0.2).unwrap();
     println!("stationary, noise +-0.04: {still:?}");
     assert!(still.trend_per_window < 0.015, "{still:?}");
+    assert!((still.trend_standard_error.unwrap() - 0.0036).abs() < 0.0012);
+    assert!(still.residual_lag1_correlation.abs() < 0.15);
     assert!((still.residual_rms - 0.04 / 3f64.sqrt()).abs() < 0.004);
+    assert!((still.fluctuation_floor - 0.035).abs() < 0.01, "{still:?}");
     let st = detect_stable(&ts, &noisy, mean_rule(0.05)).unwrap();
     assert_eq!(st.trend.as_ref(), Some(&still));
-    let mut by_means: Vec<f64> = st
-        .window_mean_history
-        .iter()
-        .filter(|&&(t, _)| t > 2.0 - 1e-9)
-        .map(|&(_, c)| c)
-        .collect();
-    by_means.sort_by(f64::total_cmp);
-    let median = by_means[by_means.len() / 2];
-    assert!(
-        (still.fluctuation_floor - median).abs() < 0.25 * median,
-        "floor {} against the window-mean median {median}",
-        still.fluctuation_floor
-    );
-    // Against a tolerance below its floor, only more grains per bin would pass it.
+    // Against a tolerance below its floor, only smaller fluctuations would pass it.
     assert_eq!(still.hindrance(0.03), Hindrance::Fluctuating);
-    assert!(still.describe(0.03, 0.2, None).contains("will not pass"));
+    assert!(still
+        .describe(0.03, 0.2, None, 3)
+        .contains("running on is unlikely to pass"));
     assert_eq!(still.hindrance(0.08), Hindrance::Neither);
 
     // The same noise on bin 5 growing at 0.5 per second. Least squares is linear, so the
     // residuals are the noise's to rounding: the same floor and r.m.s., and a trend of
-    // 0.1 per window plus the noise's slope in that bin.
+    // 0.1 per window plus the noise's slope in that bin (within 0.015, as above).
     let growing = with_growing_bin(&noisy, &ts, 5, 0.5);
     let grow = split_trend(&ts, &growing, 0.2).unwrap();
     println!("growing under the same noise: {grow:?}");
@@ -358,19 +386,65 @@ fn profile_trend_split_synthetic() {
     assert!((grow.fluctuation_floor - still.fluctuation_floor).abs() < 1e-12);
     assert!((grow.residual_rms - still.residual_rms).abs() < 1e-12);
     let x: Vec<f64> = (0..30).map(|b| 0.05 + 0.1 * b as f64).collect();
-    assert!(grow.describe(0.05, 0.2, Some(&x)).contains("x/H 0.55"));
+    assert!(grow.describe(0.05, 0.2, Some(&x), 3).contains("x/H 0.55"));
 
-    // Shorter than two windows: nothing to split.
+    // Fluctuation correlated from one snapshot to the next (AR(1), factor 0.6, as the
+    // coarse-grained Case 1 shows): the pooled lag-1 correlation of the residuals finds it,
+    // biased low in 20 snapshots by about (1 + 4 x 0.6) / 20 (Kendall's bias of a short
+    // series' autocorrelation), and the standard error grows with it.
+    let mut seed = 77;
+    let mut state = vec![0.0; 30];
+    let ar: Vec<Vec<f64>> = ts
+        .iter()
+        .map(|_| {
+            state
+                .iter_mut()
+                .map(|r| {
+                    *r = 0.6 * *r + noise(&mut seed, 0.04);
+                    0.5 + *r
+                })
+                .collect()
+        })
+        .collect();
+    let corr = split_trend(&ts, &ar, 0.2).unwrap();
+    println!("AR(1) 0.6: {corr:?}");
+    assert!(
+        (0.3..0.65).contains(&corr.residual_lag1_correlation),
+        "{corr:?}"
+    );
+    let white_equivalent = 0.2 * corr.residual_rms * (20.0f64 / 18.0).sqrt() / 1.6625f64.sqrt();
+    assert!(corr.trend_standard_error.unwrap() > 1.4 * white_equivalent);
+
+    // Not a well-formed series: nothing to split.
+    let mut bad = noisy.clone();
+    bad[50][3] = f64::NAN;
+    assert!(split_trend(&ts, &bad, 0.2).is_none());
+    assert!(split_trend(&ts[..60], &noisy, 0.2).is_none());
     let short = times(8, 0.05);
-    assert!(split_trend(&short, &series(&short, 0.5, 10.0), 0.2).is_none());
     assert!(
         detect_stable(&short, &series(&short, 0.5, 10.0), mean_rule(0.05))
             .unwrap()
             .trend
             .is_none()
     );
+
+    // The diagnosis goes with the window-mean measure when it fails, only.
+    let fails = detect_stable(&ts, &growing, mean_rule(0.05)).unwrap();
+    assert!(fails
+        .why_not(Some(&x), 3)
+        .unwrap()
+        .contains("still changing"));
+    assert!(detect_stable(&ts, &growing, snapshot_rule(0.05))
+        .unwrap()
+        .why_not(None, 3)
+        .is_none());
+    assert!(detect_stable(&ts, &noisy, mean_rule(0.08))
+        .unwrap()
+        .why_not(None, 3)
+        .is_none());
 }
 
+/// Lattice bed of the drift shape at time fraction `f` (0 = flat h0, 1 = final drift).
 fn drift_bed(s: &RoofStrip, h0: f64, f: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
     let final_h = |xr: f64| {
         let xh = xr / s.h_m;

@@ -81,6 +81,42 @@ pub(crate) fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Mean of the profiles `norm[j]` with `lo < times[j] <= hi` and `counts(j)`, the one rule of a
+/// window's membership (None if no profile is in it).
+pub(crate) fn mean_in(
+    times: &[f64],
+    norm: &[Vec<f64>],
+    counts: impl Fn(usize) -> bool,
+    lo: f64,
+    hi: f64,
+) -> Option<Vec<f64>> {
+    let rows: Vec<usize> = (0..times.len())
+        .filter(|&j| counts(j) && times[j] > lo && times[j] <= hi)
+        .collect();
+    let first = *rows.first()?;
+    let mut m = vec![0.0; norm[first].len()];
+    for &j in &rows {
+        m.iter_mut()
+            .zip(&norm[j])
+            .for_each(|(a, v)| *a += v / rows.len() as f64);
+    }
+    Some(m)
+}
+
+/// Median (the mean of the middle two for an even count; None if empty).
+pub(crate) fn median(mut values: Vec<f64>) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let m = values.len();
+    Some(if m % 2 == 1 {
+        values[m / 2]
+    } else {
+        0.5 * (values[m / 2 - 1] + values[m / 2])
+    })
+}
+
 /// Result of the stable-state test.
 #[derive(Clone, Debug, Serialize)]
 pub struct StableState {
@@ -145,6 +181,17 @@ impl StableState {
             StableMeasure::WindowMean => (by_means, by_snapshots),
             StableMeasure::Snapshot => (by_snapshots, by_means),
         }
+    }
+
+    /// Why the judged window-mean measure fails at the end (`super::trend`), to `digits`
+    /// decimals; None when it passes, when the series is too short for the split, or under the
+    /// `snapshot` measure, whose failures the split does not explain.
+    pub fn why_not(&self, x_over_h: Option<&[f64]>, digits: usize) -> Option<String> {
+        if self.stable_at_end || self.measure != StableMeasure::WindowMean {
+            return None;
+        }
+        let split = self.trend.as_ref()?;
+        Some(split.describe(self.tolerance, self.window_s, x_over_h, digits))
     }
 }
 
@@ -277,17 +324,7 @@ impl<'a> Series<'a> {
 
     /// Mean of the counted profiles with lo < t <= hi (None if there is none).
     fn mean(&self, lo: f64, hi: f64) -> Option<Vec<f64>> {
-        let rows: Vec<usize> = (0..self.times.len())
-            .filter(|&j| self.keep[j] && self.times[j] > lo && self.times[j] <= hi)
-            .collect();
-        let first = *rows.first()?;
-        let mut m = vec![0.0; self.norm[first].len()];
-        for &j in &rows {
-            m.iter_mut()
-                .zip(&self.norm[j])
-                .for_each(|(a, v)| *a += v / rows.len() as f64);
-        }
-        Some(m)
+        mean_in(self.times, self.norm, |j| self.keep[j], lo, hi)
     }
 
     /// The two windows ending at snapshot j, earlier first, where the series covers 2w before
@@ -409,21 +446,12 @@ impl<'a> Series<'a> {
     /// ending in the last window (times > t_end - window), of the per-bin max change.
     fn noise_floor(&self, steps: &[(f64, f64)]) -> Option<f64> {
         let t_from = *self.times.last()? - self.window_s + self.eps;
-        let mut changes: Vec<f64> = steps
+        let changes: Vec<f64> = steps
             .iter()
             .copied()
             .filter(|&(t, _)| t > t_from)
             .map(|(_, c)| c)
             .collect();
-        if changes.is_empty() {
-            return None;
-        }
-        changes.sort_by(f64::total_cmp);
-        let m = changes.len();
-        Some(if m % 2 == 1 {
-            changes[m / 2]
-        } else {
-            0.5 * (changes[m / 2 - 1] + changes[m / 2])
-        })
+        median(changes)
     }
 }

@@ -10,17 +10,19 @@
 //! the window-mean measure applied to the residuals alone is the floor that fluctuation gives it.
 //! Reported beside the judged measure, never judged: it tells the user whether running on, or
 //! smaller fluctuations per bin (more grains in each: a wider span, finer parcels, wider bins),
-//! is what the test needs.
+//! is what the test needs. The fit needs the whole span: over fewer windows the line soaks up
+//! the fluctuation it is meant to separate.
 
-use super::stable::{counted, max_abs_diff};
+use super::stable::{counted, max_abs_diff, mean_in, median};
 use serde::Serialize;
 
 /// Windows the line is fitted over: five 0.2 s windows hold about twenty snapshots and several
-/// fluctuation times, so the slope's own scatter stays well below a 5 % tolerance, while the
-/// span stays short against the drift's growth in the paper's first second.
+/// fluctuation times, and four window pairs to take the fluctuation floor's median over, while
+/// the span stays short against the drift's growth in the paper's first second.
 pub const TREND_WINDOWS: usize = 5;
 
-/// The last span of the series split into a per-bin linear trend and the residual fluctuation.
+/// The last `TREND_WINDOWS` windows of a series split into a per-bin linear trend and the
+/// residual fluctuation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TrendSplit {
     /// Times of the first and last counted snapshot fitted [s].
@@ -33,8 +35,19 @@ pub struct TrendSplit {
     pub trend_per_window: f64,
     /// Bin of that largest slope.
     pub trend_bin: usize,
-    /// Median, over the window pairs inside the span, of the window-mean measure applied to the
-    /// residuals: the change the fluctuation alone gives the judged measure.
+    /// Median over the bins of the slope's standard error times the window, with the residuals'
+    /// lag-1 autocorrelation r1 taken into account by an effective sample size n (1 - r1) /
+    /// (1 + r1) (Santer et al. 2000, J. Geophys. Res. 105, 7337-7356); None when that size
+    /// is 2 or less. The largest of some 25 slopes exceeds it by two or three times from noise
+    /// alone.
+    pub trend_standard_error: Option<f64>,
+    /// Lag-1 autocorrelation of the residuals from one counted snapshot to the next, pooled
+    /// over the bins.
+    pub residual_lag1_correlation: f64,
+    /// The window-mean measure applied to the residuals, per window pair inside the span,
+    /// latest pair first.
+    pub fluctuation_changes: Vec<f64>,
+    /// Their median: the change the fluctuation alone gives the judged measure.
     pub fluctuation_floor: f64,
     /// Root mean square of the residuals over all bins and fitted snapshots.
     pub residual_rms: f64,
@@ -44,142 +57,196 @@ pub struct TrendSplit {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Hindrance {
-    /// The trend alone exceeds the tolerance: run on.
+    /// The trend alone exceeds the tolerance; the fluctuation floor does not: run on.
     Growing,
-    /// The trend is within the tolerance but the fluctuation floor is not: running on will not
-    /// help; smaller fluctuations per bin would.
+    /// Both exceed it: once the trend ends, the fluctuation still fails the test.
+    GrowingAndFluctuating,
+    /// The trend is within the tolerance but the fluctuation floor is not: running on is unlikely
+    /// to help; smaller fluctuations per bin would.
     Fluctuating,
-    /// Neither alone exceeds the tolerance: the last windows held a change the fit does not
-    /// explain (a late event, or the drift just starting to settle).
+    /// Neither alone exceeds it: the two add up, or the last pair of windows drew above the
+    /// floor of the fluctuation.
     Neither,
 }
 
 impl TrendSplit {
     /// Which part keeps a window-mean change from falling below `tolerance`.
     pub fn hindrance(&self, tolerance: f64) -> Hindrance {
-        if self.trend_per_window >= tolerance {
-            Hindrance::Growing
-        } else if self.fluctuation_floor >= tolerance {
-            Hindrance::Fluctuating
-        } else {
-            Hindrance::Neither
+        match (
+            self.trend_per_window >= tolerance,
+            self.fluctuation_floor >= tolerance,
+        ) {
+            (true, false) => Hindrance::Growing,
+            (true, true) => Hindrance::GrowingAndFluctuating,
+            (false, true) => Hindrance::Fluctuating,
+            (false, false) => Hindrance::Neither,
         }
     }
 
-    /// One sentence for reports and logs; `x_over_h` names the trend's bin when given.
-    pub fn describe(&self, tolerance: f64, window_s: f64, x_over_h: Option<&[f64]>) -> String {
-        let d = 3;
+    /// One sentence for reports and logs, figures to `digits` decimals; `x_over_h` names the
+    /// trend's bin when it has one for it.
+    pub fn describe(
+        &self,
+        tolerance: f64,
+        window_s: f64,
+        x_over_h: Option<&[f64]>,
+        digits: usize,
+    ) -> String {
+        let d = digits;
         let at = x_over_h
             .and_then(|x| x.get(self.trend_bin))
             .map_or(format!("bin {}", self.trend_bin), |x| format!("x/H {x:.2}"));
+        let error = self
+            .trend_standard_error
+            .map_or(String::new(), |e| format!(" (standard error {e:.d$})"));
+        let below = self
+            .fluctuation_changes
+            .iter()
+            .filter(|&&c| c < tolerance)
+            .count();
         let split = format!(
             "over {:.2}-{:.2} s the linear trend changes s/s_max by {:.d$} per {window_s} s at most \
-             ({at}); the fluctuation about it alone gives the window-mean measure {:.d$} \
-             (residual r.m.s. {:.d$})",
+             ({at}){error}; the fluctuation about it alone gives the window-mean measure {:.d$} \
+             (median of {} window pairs, {below} below the tolerance; residual r.m.s. {:.d$}, \
+             lag-1 correlation {:.2})",
             self.from_s,
             self.to_s,
             self.trend_per_window,
             self.fluctuation_floor,
-            self.residual_rms
+            self.fluctuation_changes.len(),
+            self.residual_rms,
+            self.residual_lag1_correlation
         );
         let verdict = match self.hindrance(tolerance) {
             Hindrance::Growing => "the drift is still changing: running on may pass",
+            Hindrance::GrowingAndFluctuating => {
+                "the drift is still changing, and its fluctuation alone exceeds the tolerance \
+                 too: running on is unlikely to pass unless the fluctuation falls as well"
+            }
             Hindrance::Fluctuating => {
                 "the drift has stopped changing to the tolerance but its bins fluctuate by more: \
-                 running on will not pass; smaller fluctuations per bin would (more grains per \
-                 bin: a wider span, finer parcels or wider bins)"
+                 running on is unlikely to pass; smaller fluctuations per bin would (more grains \
+                 per bin: a wider span, finer parcels or wider bins)"
             }
-            Hindrance::Neither => "neither part alone exceeds the tolerance",
+            Hindrance::Neither => {
+                "neither part alone exceeds the tolerance (they add up, or the last windows drew \
+                 above the fluctuation's floor): running on may pass"
+            }
         };
         format!("{split}: {verdict}")
     }
 }
 
-/// Splits the last `TREND_WINDOWS` windows of s/s_max profiles `norm[j]` at `times[j]` (or all
-/// of the series, if shorter) into trend and fluctuation. None if the span holds fewer than two
-/// windows or three counted snapshots. Inputs are as `detect_stable` checks them.
+/// Splits the last `TREND_WINDOWS` windows of s/s_max profiles `norm[j]` at `times[j]` into
+/// trend and fluctuation. None if the series does not cover them, holds fewer than four counted
+/// snapshots in them, or is not a series of finite profiles of one length.
 pub fn split_trend(times: &[f64], norm: &[Vec<f64>], window_s: f64) -> Option<TrendSplit> {
-    let keep = counted(times);
+    let bins = norm.first()?.len();
+    let well_formed = window_s > 0.0
+        && window_s.is_finite()
+        && bins > 0
+        && norm.len() == times.len()
+        && times.iter().all(|t| t.is_finite())
+        && norm
+            .iter()
+            .all(|p| p.len() == bins && p.iter().all(|v| v.is_finite()));
     let t_end = *times.last()?;
     let eps = 1e-9 * window_s.max(1.0);
-    // (t_end - span, t_end], as the windows are half-open (`super::stable`).
-    let t_from = t_end - TREND_WINDOWS as f64 * window_s + eps;
-    let rows: Vec<usize> = (0..times.len())
-        .filter(|&j| keep[j] && times[j] > t_from)
-        .collect();
-    if rows.len() < 3 || t_end - times[rows[0]] < 2.0 * window_s - eps {
+    let span = TREND_WINDOWS as f64 * window_s;
+    if !well_formed || t_end - times[0] < span - eps {
         return None;
     }
-    let bins = norm[rows[0]].len();
+    // Window boundaries as `super::stable` draws them: whole windows back from the end, each
+    // half-open (lo, hi] with the float slack above the nominal time, so a snapshot on the grid
+    // falls in exactly one window.
+    let boundary = |k: usize| t_end - k as f64 * window_s + eps;
+    let keep = counted(times);
+    let rows: Vec<usize> = (0..times.len())
+        .filter(|&j| keep[j] && times[j] > boundary(TREND_WINDOWS))
+        .collect();
+    if rows.len() < 4 {
+        return None;
+    }
+    let t_fit: Vec<f64> = rows.iter().map(|&j| times[j]).collect();
     let m = rows.len() as f64;
-    let t_mean = rows.iter().map(|&j| times[j]).sum::<f64>() / m;
-    let stt: f64 = rows.iter().map(|&j| (times[j] - t_mean).powi(2)).sum();
+    let t_mean = t_fit.iter().sum::<f64>() / m;
+    let stt: f64 = t_fit.iter().map(|t| (t - t_mean).powi(2)).sum();
     if stt <= 0.0 {
         return None;
     }
 
     // Least squares per bin: y = mean + slope (t - t_mean).
     let mut residual = vec![vec![0.0; bins]; rows.len()];
-    let (mut trend_per_window, mut trend_bin) = (0.0, 0);
+    let mut slopes = Vec::with_capacity(bins);
     for b in 0..bins {
         let y_mean = rows.iter().map(|&j| norm[j][b]).sum::<f64>() / m;
         let sty: f64 = rows
             .iter()
-            .map(|&j| (times[j] - t_mean) * (norm[j][b] - y_mean))
+            .zip(&t_fit)
+            .map(|(&j, t)| (t - t_mean) * (norm[j][b] - y_mean))
             .sum();
         let slope = sty / stt;
-        for (r, &j) in rows.iter().enumerate() {
-            residual[r][b] = norm[j][b] - y_mean - slope * (times[j] - t_mean);
+        for (r, (&j, t)) in rows.iter().zip(&t_fit).enumerate() {
+            residual[r][b] = norm[j][b] - y_mean - slope * (t - t_mean);
         }
-        if (slope * window_s).abs() > trend_per_window {
-            trend_per_window = (slope * window_s).abs();
-            trend_bin = b;
-        }
+        slopes.push(slope);
     }
+    let (trend_bin, trend_per_window) = slopes
+        .iter()
+        .map(|s| (s * window_s).abs())
+        .enumerate()
+        .fold(
+            (0, 0.0),
+            |best, (b, v)| if v > best.1 { (b, v) } else { best },
+        );
 
-    // The window-mean measure on the residuals, at every window boundary stepping back from the
-    // end by whole windows while both windows lie inside the fitted span.
-    let mean_in = |lo: f64, hi: f64| -> Option<Vec<f64>> {
-        let inside: Vec<usize> = (0..rows.len())
-            .filter(|&r| times[rows[r]] > lo && times[rows[r]] <= hi)
-            .collect();
-        let n = inside.len() as f64;
-        (!inside.is_empty()).then(|| {
-            (0..bins)
-                .map(|b| inside.iter().map(|&r| residual[r][b]).sum::<f64>() / n)
-                .collect()
-        })
-    };
-    let t_first = times[rows[0]];
-    let mut floors = Vec::new();
-    let mut hi = t_end;
-    while hi - 2.0 * window_s >= t_first - window_s / 2.0 - eps {
-        let mid = hi - window_s + eps;
-        if let (Some(before), Some(last)) = (mean_in(mid - window_s, mid), mean_in(mid, hi)) {
-            floors.push(max_abs_diff(&last, &before));
-        }
-        hi -= window_s;
-    }
-    if floors.is_empty() {
-        return None;
-    }
-    floors.sort_by(f64::total_cmp);
-    let k = floors.len();
-    let fluctuation_floor = if k % 2 == 1 {
-        floors[k / 2]
+    let sum_sq = |b: usize| residual.iter().map(|r| r[b] * r[b]).sum::<f64>();
+    let total_sq: f64 = (0..bins).map(sum_sq).sum();
+    let lagged: f64 = residual
+        .windows(2)
+        .map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| a * b).sum::<f64>())
+        .sum();
+    // Residuals at rounding level (an exact line; s/s_max is of order 1) have no correlation to
+    // speak of.
+    let residual_lag1_correlation = if total_sq > 1e-24 * (rows.len() * bins) as f64 {
+        lagged / total_sq
     } else {
-        0.5 * (floors[k / 2 - 1] + floors[k / 2])
+        0.0
     };
-    let residual_rms = (residual.iter().flatten().map(|v| v * v).sum::<f64>()
-        / (rows.len() * bins).max(1) as f64)
-        .sqrt();
+    // A negative correlation would claim more independent samples than snapshots.
+    let r1 = residual_lag1_correlation.clamp(0.0, 0.99);
+    let n_eff = m * (1.0 - r1) / (1.0 + r1);
+    let trend_standard_error = (n_eff > 2.0)
+        .then(|| {
+            median(
+                (0..bins)
+                    .map(|b| window_s * (sum_sq(b) / (n_eff - 2.0) / stt).sqrt())
+                    .collect(),
+            )
+        })
+        .flatten();
+
+    // The window-mean measure on the residuals, for each pair of windows inside the span.
+    let fluctuation_changes: Vec<f64> = (0..=TREND_WINDOWS - 2)
+        .filter_map(|k| {
+            let all = |_: usize| true;
+            let last = mean_in(&t_fit, &residual, all, boundary(k + 1), boundary(k))?;
+            let before = mean_in(&t_fit, &residual, all, boundary(k + 2), boundary(k + 1))?;
+            Some(max_abs_diff(&last, &before))
+        })
+        .collect();
+    let fluctuation_floor = median(fluctuation_changes.clone())?;
+    let residual_rms = (total_sq / (rows.len() * bins) as f64).sqrt();
 
     Some(TrendSplit {
-        from_s: t_first,
+        from_s: t_fit[0],
         to_s: t_end,
         snapshots: rows.len(),
         trend_per_window,
         trend_bin,
+        trend_standard_error,
+        residual_lag1_correlation,
+        fluctuation_changes,
         fluctuation_floor,
         residual_rms,
     })

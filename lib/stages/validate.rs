@@ -198,17 +198,9 @@ fn stable_in(
             let floor = st
                 .snapshot_noise_floor
                 .map_or("n/a".into(), |v| format!("{v:.4}"));
-            let why = match (&st.trend, st.stable_at_end) {
-                (Some(tr), false) => format!(
-                    "; {}",
-                    tr.describe(
-                        s.tolerance,
-                        s.window_s,
-                        (!m.x_over_h.is_empty()).then_some(&m.x_over_h[..])
-                    )
-                ),
-                _ => String::new(),
-            };
+            let why = st
+                .why_not(Some(&m.x_over_h), 4)
+                .map_or(String::new(), |w| format!("; {w}"));
             format!(
                 "t = {t:.4} s: {judged} (tolerance {}); beside it: {other}, snapshot to snapshot {floor}{why}",
                 s.tolerance

@@ -235,13 +235,9 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
                 format!("stable from t = {t:.3} s (paper: {:.1} s)", s.paper_time_s)
             });
             let (judged, other) = st.describe(3);
-            let why = match (&st.trend, st.stable_at_end) {
-                (Some(tr), false) => format!(
-                    ". Why not: {}",
-                    tr.describe(s.tolerance, s.window_s, Some(&e.x_over_h))
-                ),
-                _ => String::new(),
-            };
+            let why = st
+                .why_not(Some(&e.x_over_h), 3)
+                .map_or(String::new(), |w| format!(". Why not: {w}"));
             (
                 st.stable_at_end,
                 format!(

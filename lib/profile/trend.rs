@@ -98,7 +98,7 @@ impl TrendSplit {
             .map_or(format!("bin {}", self.trend_bin), |x| format!("x/H {x:.2}"));
         let error = self
             .trend_standard_error
-            .map_or(String::new(), |e| format!(" (standard error {e:.d$})"));
+            .map_or(String::new(), |e| format!("; a bin's standard error {e:.d$}"));
         let below = self
             .fluctuation_changes
             .iter()
@@ -106,7 +106,7 @@ impl TrendSplit {
             .count();
         let split = format!(
             "over {:.2}-{:.2} s the linear trend changes s/s_max by {:.d$} per {window_s} s at most \
-             ({at}){error}; the fluctuation about it alone gives the window-mean measure {:.d$} \
+             ({at}{error}); the fluctuation about it alone gives the window-mean measure {:.d$} \
              (median of {} window pairs, {below} below the tolerance; residual r.m.s. {:.d$}, \
              lag-1 correlation {:.2})",
             self.from_s,

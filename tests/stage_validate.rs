@@ -205,7 +205,7 @@ fn a_drift_still_growing_fails_3_and_the_report_says_why() {
     let row = md.lines().find(|l| l.starts_with("| 3 |")).unwrap();
     assert!(row.contains("**FAIL**") && row.contains("Why not"), "{row}");
     assert!(
-        row.contains("0.100 per 0.2 s at most (x/H 1.25)") && row.contains("still changing"),
+        row.contains("0.100 per 0.2 s at most (x/H 1.25;") && row.contains("still changing"),
         "{row}"
     );
 }

@@ -96,9 +96,9 @@ impl TrendSplit {
         let at = x_over_h
             .and_then(|x| x.get(self.trend_bin))
             .map_or(format!("bin {}", self.trend_bin), |x| format!("x/H {x:.2}"));
-        let error = self
-            .trend_standard_error
-            .map_or(String::new(), |e| format!("; a bin's standard error {e:.d$}"));
+        let error = self.trend_standard_error.map_or(String::new(), |e| {
+            format!("; a bin's standard error {e:.d$}")
+        });
         let below = self
             .fluctuation_changes
             .iter()

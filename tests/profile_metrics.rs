@@ -328,35 +328,41 @@ fn profile_trend_split_synthetic() {
         20
     );
 
-    // Snapshots on the 0.05 s grid to 3.0 s: bin 0 grows at 0.5 per second, bin 1 is a square
-    // wave of +-a flipping with each 0.2 s window back from the end (+ - + - +: symmetric, so no
-    // slope, mean a/5). Its residuals' window means differ by exactly 2a in every pair, if and
-    // only if every snapshot falls in its own window.
+    // Snapshots on the 0.05 s grid to 3.0 s. Bin 0 grows at 0.5 per second; bin 1 steps with
+    // each 0.2 s window back from the end through a (1, -4, 6, -4, 1): a pattern orthogonal to
+    // any parabola over the span, so all of it is fluctuation, and adjacent window means differ
+    // by exactly 5a, 10a, 10a, 5a, if and only if every snapshot falls in its own window. Bin 2
+    // bends (0.3 t^2): the parabola takes it, leaving no fluctuation, and the trend is its mean
+    // slope 0.6 t over 2.05-3.0 s, 0.6 x 2.525 x 0.2 = 0.303 per window.
     let ts = times(61, 0.05);
-    let a = 0.03;
+    let a = 0.01;
+    let step = [1.0, -4.0, 6.0, -4.0, 1.0];
     let wave: Vec<Vec<f64>> = (0..ts.len())
         .map(|j| {
             let window_back = (60 - j) / 4; // snapshots 60 - 4k .. 57 - 4k: window k
-            let sign = if window_back % 2 == 0 { 1.0 } else { -1.0 };
-            vec![0.2 + 0.5 * ts[j], 0.6 + sign * a, 1.0]
+            let v = step.get(window_back).copied().unwrap_or(0.0);
+            vec![0.2 + 0.5 * ts[j], 0.6 + a * v, 0.3 * ts[j] * ts[j]]
         })
         .collect();
     let tr = split_trend(&ts, &wave, 0.2).unwrap();
-    println!("square wave on a ramp: {tr:?}");
+    println!("stepped pattern, ramp and bend: {tr:?}");
+    let expected = [5.0 * a, 10.0 * a, 10.0 * a, 5.0 * a];
     assert_eq!(tr.fluctuation_changes.len(), 4);
-    for c in &tr.fluctuation_changes {
-        assert!((c - 2.0 * a).abs() < 1e-12, "{tr:?}");
+    for (c, e) in tr.fluctuation_changes.iter().zip(expected) {
+        assert!((c - e).abs() < 1e-12, "{tr:?}");
     }
-    assert!((tr.trend_per_window - 0.1).abs() < 1e-12 && tr.trend_bin == 0);
+    assert!((tr.fluctuation_floor - 7.5 * a).abs() < 1e-12);
+    let mean_t: f64 = ts[41..].iter().sum::<f64>() / 20.0;
+    assert!((tr.trend_per_window - 0.6 * mean_t * 0.2).abs() < 1e-9 && tr.trend_bin == 2);
     assert_eq!(tr.hindrance(0.05), Hindrance::GrowingAndFluctuating);
-    assert_eq!(tr.hindrance(0.07), Hindrance::Growing);
+    assert_eq!(tr.hindrance(0.08), Hindrance::Growing);
 
     // A fixed profile of 30 bins under uniform noise of +-0.04 (s.d. 0.023) to 3 s. The slope
     // of 20 snapshots over 0.95 s (sum of squared time offsets 1.6625 s^2) scatters by
     // 0.023 / 1.29 = 0.018 per second, 0.0036 per window: that is the standard error, and the
     // largest of 30 slopes stays below 0.015. Window means of 4 differ by 0.023 x sqrt(2/4) =
     // 0.0163 per bin; the largest of 30 such half-normal differences has a median of 2.27 of
-    // that, 0.037 (0.035 for residuals, which keep 18 of 20 degrees of freedom): the floor, as a
+    // that, 0.037 (0.035 for residuals, which keep 17 of 20 degrees of freedom): the floor, as a
     // median of 4, within 0.01 of it.
     let noisy = noisy_fixed_profile(&ts, 1997, 0.04);
     let still = split_trend(&ts, &noisy, 0.2).unwrap();
@@ -389,9 +395,10 @@ fn profile_trend_split_synthetic() {
     assert!(grow.describe(0.05, 0.2, Some(&x), 3).contains("x/H 0.55"));
 
     // Fluctuation correlated from one snapshot to the next (AR(1), factor 0.6, as the
-    // coarse-grained Case 1 shows): the pooled lag-1 correlation of the residuals finds it,
-    // biased low in 20 snapshots by about (1 + 4 x 0.6) / 20 (Kendall's bias of a short
-    // series' autocorrelation), and the standard error grows with it.
+    // coarse-grained Case 1 shows): the pooled lag-1 correlation of the residuals finds it, though
+    // 20 residuals of a parabola bias it low (white noise above reads about -0.15, Kendall's
+    // -(p + 1)/n, and an AR(1) loses a further (1 + 4 x 0.6) / 20 or so), and the standard error
+    // grows with it.
     let mut seed = 77;
     let mut state = vec![0.0; 30];
     let ar: Vec<Vec<f64>> = ts
@@ -409,11 +416,25 @@ fn profile_trend_split_synthetic() {
     let corr = split_trend(&ts, &ar, 0.2).unwrap();
     println!("AR(1) 0.6: {corr:?}");
     assert!(
-        (0.3..0.65).contains(&corr.residual_lag1_correlation),
+        (0.15..0.6).contains(&corr.residual_lag1_correlation)
+            && corr.residual_lag1_correlation - still.residual_lag1_correlation > 0.25,
         "{corr:?}"
     );
-    let white_equivalent = 0.2 * corr.residual_rms * (20.0f64 / 18.0).sqrt() / 1.6625f64.sqrt();
-    assert!(corr.trend_standard_error.unwrap() > 1.4 * white_equivalent);
+    let white_equivalent = 0.2 * corr.residual_rms * (20.0f64 / 17.0).sqrt() / 1.6625f64.sqrt();
+    assert!(corr.trend_standard_error.unwrap() > 1.2 * white_equivalent);
+
+    // A drift that forms in one jump inside the span (bin 0 from 0.2 to 0.8 between the third
+    // and the second window back): only the pair straddling it changes, the median of the
+    // profile's 4 pair changes is nil, while no parabola follows a step: the split is unsettled.
+    let jump: Vec<Vec<f64>> = (0..ts.len())
+        .map(|j| vec![if j > 52 { 0.8 } else { 0.2 }, 1.0, 0.5])
+        .collect();
+    let tr = split_trend(&ts, &jump, 0.2).unwrap();
+    println!("jump: {tr:?}");
+    assert!(tr.profile_changes.iter().filter(|&&c| c > 0.5).count() == 1);
+    assert!(tr.fluctuation_floor > 0.01);
+    assert_eq!(tr.hindrance(0.05), Hindrance::Unsettled);
+    assert!(tr.describe(0.05, 0.2, None, 3).ends_with("run on"));
 
     // Not a well-formed series: nothing to split.
     let mut bad = noisy.clone();

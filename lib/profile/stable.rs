@@ -160,6 +160,9 @@ pub struct StableState {
     /// The last windows split into trend and fluctuation (`super::trend`), to say what keeps the
     /// profile from passing; None on a series shorter than two windows.
     pub trend: Option<TrendSplit>,
+    /// The split as it stood at every counted snapshot with the fitted span behind it: (t, trend
+    /// per window, fluctuation floor), to show which of the two the drift's change comes down to.
+    pub trend_history: Vec<(f64, f64, f64)>,
 }
 
 impl StableState {
@@ -281,6 +284,13 @@ pub fn detect_stable(
             .collect(),
         snapshot_step_history: steps,
         trend: split_trend(times, norm, window_s),
+        trend_history: (0..times.len())
+            .filter(|&j| series.keep[j])
+            .filter_map(|j| {
+                split_trend(&times[..=j], &norm[..=j], window_s)
+                    .map(|s| (times[j], s.trend_per_window, s.fluctuation_floor))
+            })
+            .collect(),
     })
 }
 

@@ -4,25 +4,31 @@
 //! The window-mean measure (`super::stable`) sees both. A drift still growing has a trend; one
 //! that has stopped growing still has ripples migrating through the bins and grains hopping in
 //! and out of them. On the coarse-grained Case 1 these fluctuations stay correlated for about
-//! 0.15 s, so a 0.2 s window averages out little of them: the window means then differ by more
-//! than 5 % in some bin however long the run goes on. Fitting a straight line per bin over
-//! several windows separates the two: the slope is the trend, the residuals the fluctuation, and
-//! the window-mean measure applied to the residuals alone is the floor that fluctuation gives it.
-//! Reported beside the judged measure, never judged: it tells the user whether running on, or
-//! smaller fluctuations per bin (more grains in each: a wider span, finer parcels, wider bins),
-//! is what the test needs. The fit needs the whole span: over fewer windows the line soaks up
-//! the fluctuation it is meant to separate.
+//! 0.1 s, so a 0.2 s window averages out little of them: the window means then differ by more
+//! than 5 % in some bin however long the run goes on. Fitting each bin over several windows
+//! separates the two: the slope of the fit is the trend; what a parabola through the bin's
+//! values leaves is the fluctuation (so that a trend bending within the span, as a drift still
+//! forming or slowing down does, is not taken for fluctuation); and the window-mean measure
+//! applied to that remainder alone is the floor the fluctuation gives it. Reported beside the
+//! judged measure, never judged: it tells the user whether running on, or smaller fluctuations
+//! per bin (more grains in each: a wider span, finer parcels, wider bins), is what the test
+//! needs. The fit needs the whole span: over fewer windows it soaks up the fluctuation it is
+//! meant to separate.
 
 use super::stable::{counted, max_abs_diff, mean_in, median};
 use serde::Serialize;
 
-/// Windows the line is fitted over: five 0.2 s windows hold about twenty snapshots and several
+/// Windows the fit spans: five 0.2 s windows hold about twenty snapshots and several
 /// fluctuation times, and four window pairs to take the fluctuation floor's median over, while
 /// the span stays short against the drift's growth in the paper's first second.
 pub const TREND_WINDOWS: usize = 5;
 
+/// Fluctuation floor over the profile's own median change above which the fit is taken not to
+/// follow the profile (`Hindrance::Unsettled`).
+pub const UNSETTLED_RATIO: f64 = 1.5;
+
 /// The last `TREND_WINDOWS` windows of a series split into a per-bin linear trend and the
-/// residual fluctuation.
+/// fluctuation a parabola leaves (the residuals).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TrendSplit {
     /// Times of the first and last counted snapshot fitted [s].
@@ -30,15 +36,15 @@ pub struct TrendSplit {
     pub to_s: f64,
     /// Counted snapshots fitted.
     pub snapshots: usize,
-    /// Largest per-bin |slope| of s/s_max times the window: the change a window sees from the
-    /// trend alone.
+    /// Largest per-bin |slope| of s/s_max (least squares, the straight line's) times the window:
+    /// the change a window sees from the trend alone, averaged over the span.
     pub trend_per_window: f64,
     /// Bin of that largest slope.
     pub trend_bin: usize,
     /// Median over the bins of the slope's standard error times the window, with the residuals'
     /// lag-1 autocorrelation r1 taken into account by an effective sample size n (1 - r1) /
-    /// (1 + r1) (Santer et al. 2000, J. Geophys. Res. 105, 7337-7356); None when that size
-    /// is 2 or less. The largest of some 25 slopes exceeds it by two or three times from noise
+    /// (1 + r1) (Santer et al. 2000, J. Geophys. Res. 105, 7337-7356), less the parabola's three
+    /// parameters; None when that size is 3 or less. The largest of some 25 slopes exceeds it by two or three times from noise
     /// alone.
     pub trend_standard_error: Option<f64>,
     /// Lag-1 autocorrelation of the residuals from one counted snapshot to the next, pooled
@@ -49,6 +55,8 @@ pub struct TrendSplit {
     pub fluctuation_changes: Vec<f64>,
     /// Their median: the change the fluctuation alone gives the judged measure.
     pub fluctuation_floor: f64,
+    /// The window-mean measure of the profiles themselves over the same pairs, latest first.
+    pub profile_changes: Vec<f64>,
     /// Root mean square of the residuals over all bins and fitted snapshots.
     pub residual_rms: f64,
 }
@@ -67,11 +75,24 @@ pub enum Hindrance {
     /// Neither alone exceeds it: the two add up, or the last pair of windows drew above the
     /// floor of the fluctuation.
     Neither,
+    /// The fit's remainder changes more from window to window than the profiles do (its floor
+    /// above `UNSETTLED_RATIO` times their median): the profile is still changing in a way no parabola over the span
+    /// follows, as while the drift forms, so the split says nothing: run on.
+    Unsettled,
 }
 
 impl TrendSplit {
     /// Which part keeps a window-mean change from falling below `tolerance`.
     pub fn hindrance(&self, tolerance: f64) -> Hindrance {
+        // A fit that follows the profile leaves about as much change as the profile shows under
+        // a stationary fluctuation (the parabola takes 3 of some 20 degrees of freedom), less
+        // under a trend; 1.5 times as much is beyond the scatter of medians of 4 pairs drawn
+        // from the same windows (the drift forming on the coarse-grained Case 1: 2-3 times).
+        if median(self.profile_changes.clone())
+            .is_some_and(|m| self.fluctuation_floor > UNSETTLED_RATIO * m)
+        {
+            return Hindrance::Unsettled;
+        }
         match (
             self.trend_per_window >= tolerance,
             self.fluctuation_floor >= tolerance,
@@ -105,7 +126,7 @@ impl TrendSplit {
             .filter(|&&c| c < tolerance)
             .count();
         let split = format!(
-            "over {:.2}-{:.2} s the linear trend changes s/s_max by {:.d$} per {window_s} s at most \
+            "over {:.2}-{:.2} s the fitted trend changes s/s_max by {:.d$} per {window_s} s at most \
              ({at}{error}); the fluctuation about it alone gives the window-mean measure {:.d$} \
              (median of {} window pairs, {below} below the tolerance; residual r.m.s. {:.d$}, \
              lag-1 correlation {:.2})",
@@ -117,20 +138,29 @@ impl TrendSplit {
             self.residual_rms,
             self.residual_lag1_correlation
         );
-        let verdict = match self.hindrance(tolerance) {
-            Hindrance::Growing => "the drift is still changing: running on may pass",
+        let profile = median(self.profile_changes.clone()).unwrap_or(f64::NAN);
+        let verdict: String = match self.hindrance(tolerance) {
+            Hindrance::Growing => "the drift is still changing: running on may pass".into(),
             Hindrance::GrowingAndFluctuating => {
                 "the drift is still changing, and its fluctuation alone exceeds the tolerance \
                  too: running on is unlikely to pass unless the fluctuation falls as well"
+                    .into()
             }
             Hindrance::Fluctuating => {
-                "the drift has stopped changing to the tolerance but its bins fluctuate by more: \
+                "the mean trend is within the tolerance but the fluctuation alone exceeds it: \
                  running on is unlikely to pass; smaller fluctuations per bin would (more grains \
                  per bin: a wider span, finer parcels or wider bins)"
+                    .into()
             }
+            Hindrance::Unsettled => format!(
+                "the fit leaves much more change than the profile's own window means show (median \
+                 {profile:.d$}): the drift is still changing in a way the fit does not follow; \
+                 run on"
+            ),
             Hindrance::Neither => {
                 "neither part alone exceeds the tolerance (they add up, or the last windows drew \
                  above the fluctuation's floor): running on may pass"
+                    .into()
             }
         };
         format!("{split}: {verdict}")
@@ -170,24 +200,34 @@ pub fn split_trend(times: &[f64], norm: &[Vec<f64>], window_s: f64) -> Option<Tr
     let t_fit: Vec<f64> = rows.iter().map(|&j| times[j]).collect();
     let m = rows.len() as f64;
     let t_mean = t_fit.iter().sum::<f64>() / m;
-    let stt: f64 = t_fit.iter().map(|t| (t - t_mean).powi(2)).sum();
-    if stt <= 0.0 {
+    // Polynomials orthogonal over the fitted times: 1, u = t - t_mean, and the part of u^2
+    // orthogonal to both. The slope on u is the straight line's whatever else is fitted; the
+    // parabola's residuals are the fluctuation, so that a trend bending within the span (a
+    // drift still forming, or slowing down) does not count as fluctuation.
+    let u: Vec<f64> = t_fit.iter().map(|t| t - t_mean).collect();
+    let (s2, s3) = u
+        .iter()
+        .fold((0.0, 0.0), |(a, b), u| (a + u * u, b + u * u * u));
+    if s2 <= 0.0 {
         return None;
     }
+    let q: Vec<f64> = u.iter().map(|u| u * u - s2 / m - s3 / s2 * u).collect();
+    let sq: f64 = q.iter().map(|q| q * q).sum();
+    let stt = s2;
 
-    // Least squares per bin: y = mean + slope (t - t_mean).
     let mut residual = vec![vec![0.0; bins]; rows.len()];
     let mut slopes = Vec::with_capacity(bins);
     for b in 0..bins {
-        let y_mean = rows.iter().map(|&j| norm[j][b]).sum::<f64>() / m;
-        let sty: f64 = rows
-            .iter()
-            .zip(&t_fit)
-            .map(|(&j, t)| (t - t_mean) * (norm[j][b] - y_mean))
-            .sum();
-        let slope = sty / stt;
-        for (r, (&j, t)) in rows.iter().zip(&t_fit).enumerate() {
-            residual[r][b] = norm[j][b] - y_mean - slope * (t - t_mean);
+        let y: Vec<f64> = rows.iter().map(|&j| norm[j][b]).collect();
+        let y_mean = y.iter().sum::<f64>() / m;
+        let slope = u.iter().zip(&y).map(|(u, y)| u * y).sum::<f64>() / s2;
+        let bend = if sq > 0.0 {
+            q.iter().zip(&y).map(|(q, y)| q * y).sum::<f64>() / sq
+        } else {
+            0.0
+        };
+        for r in 0..rows.len() {
+            residual[r][b] = y[r] - y_mean - slope * u[r] - bend * q[r];
         }
         slopes.push(slope);
     }
@@ -215,27 +255,33 @@ pub fn split_trend(times: &[f64], norm: &[Vec<f64>], window_s: f64) -> Option<Tr
     };
     // A negative correlation would claim more independent samples than snapshots.
     let r1 = residual_lag1_correlation.clamp(0.0, 0.99);
+    // The parabola spends three of the effective samples.
     let n_eff = m * (1.0 - r1) / (1.0 + r1);
-    let trend_standard_error = (n_eff > 2.0)
+    let trend_standard_error = (n_eff > 3.0)
         .then(|| {
             median(
                 (0..bins)
-                    .map(|b| window_s * (sum_sq(b) / (n_eff - 2.0) / stt).sqrt())
+                    .map(|b| window_s * (sum_sq(b) / (n_eff - 3.0) / stt).sqrt())
                     .collect(),
             )
         })
         .flatten();
 
     // The window-mean measure on the residuals, for each pair of windows inside the span.
-    let fluctuation_changes: Vec<f64> = (0..=TREND_WINDOWS - 2)
-        .filter_map(|k| {
-            let all = |_: usize| true;
-            let last = mean_in(&t_fit, &residual, all, boundary(k + 1), boundary(k))?;
-            let before = mean_in(&t_fit, &residual, all, boundary(k + 2), boundary(k + 1))?;
-            Some(max_abs_diff(&last, &before))
-        })
-        .collect();
+    let pair_changes = |t: &[f64], profiles: &[Vec<f64>]| -> Vec<f64> {
+        (0..=TREND_WINDOWS - 2)
+            .filter_map(|k| {
+                let all = |_: usize| true;
+                let last = mean_in(t, profiles, all, boundary(k + 1), boundary(k))?;
+                let before = mean_in(t, profiles, all, boundary(k + 2), boundary(k + 1))?;
+                Some(max_abs_diff(&last, &before))
+            })
+            .collect()
+    };
+    let fluctuation_changes = pair_changes(&t_fit, &residual);
     let fluctuation_floor = median(fluctuation_changes.clone())?;
+    let fitted: Vec<Vec<f64>> = rows.iter().map(|&j| norm[j].clone()).collect();
+    let profile_changes = pair_changes(&t_fit, &fitted);
     let residual_rms = (total_sq / (rows.len() * bins) as f64).sqrt();
 
     Some(TrendSplit {
@@ -248,6 +294,7 @@ pub fn split_trend(times: &[f64], norm: &[Vec<f64>], window_s: f64) -> Option<Tr
         residual_lag1_correlation,
         fluctuation_changes,
         fluctuation_floor,
+        profile_changes,
         residual_rms,
     })
 }

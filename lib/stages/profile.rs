@@ -19,6 +19,7 @@ use crate::profile::codes::{Asce7Edition, Asce7Input, En1991Input};
 use crate::profile::pipeline::SolidFractionSource;
 use crate::profile::pipeline::{analyse, write_outputs, ProfileConfig, ProfileRun};
 use crate::profile::recirculation::{probe_line, recirculation};
+use crate::profile::trend::TREND_WINDOWS;
 use crate::profile::{last_window_means, resting_mask, ParticleView, RestRule, RoofStrip};
 use crate::report::{self, FieldMap, LineChart, Series, SeriesKind};
 use crate::scene::{LoadedScene, Scene};
@@ -574,7 +575,7 @@ fn plot_convergence(run: &ProfileRun, dir: &Path) -> Result<Vec<PathBuf>, StageE
     let times = &run.metrics.metrics.evolution_times_s;
     let mut chart = LineChart::new(
         &format!(
-            "Change of s/s_max: {w} s means against the {w} s before, and snapshot to snapshot",
+            "Change of s/s_max: {w} s means, snapshots, trend and fluctuation",
             w = st.window_s
         ),
         "t (s)",
@@ -595,6 +596,22 @@ fn plot_convergence(run: &ProfileRun, dir: &Path) -> Result<Vec<PathBuf>, StageE
         cs,
         SeriesKind::Points,
     ));
+    if !st.trend_history.is_empty() {
+        let t: Vec<f64> = st.trend_history.iter().map(|h| h.0).collect();
+        let fit_s = TREND_WINDOWS as f64 * st.window_s;
+        chart.series.push(Series::new(
+            &format!("trend per {} s ({fit_s} s fit)", st.window_s),
+            t.clone(),
+            st.trend_history.iter().map(|h| h.1).collect(),
+            SeriesKind::Line,
+        ));
+        chart.series.push(Series::new(
+            "fluctuation floor of the means",
+            t,
+            st.trend_history.iter().map(|h| h.2).collect(),
+            SeriesKind::Line,
+        ));
+    }
     let (t0, t1) = (
         times.first().copied().unwrap_or(0.0),
         times.last().copied().unwrap_or(1.0),

@@ -352,6 +352,12 @@ fn profile_trend_split_synthetic() {
         assert!((c - e).abs() < 1e-12, "{tr:?}");
     }
     assert!((tr.fluctuation_floor - 7.5 * a).abs() < 1e-12);
+    // Only bin 1 leaves a remainder, the pattern itself (4 snapshots per window over 3 bins);
+    // a straight line alone would leave bin 2's bend too.
+    assert!(
+        (tr.residual_rms - a * (14.0f64 / 3.0).sqrt()).abs() < 1e-12,
+        "{tr:?}"
+    );
     let mean_t: f64 = ts[41..].iter().sum::<f64>() / 20.0;
     assert!((tr.trend_per_window - 0.6 * mean_t * 0.2).abs() < 1e-9 && tr.trend_bin == 2);
     assert_eq!(tr.hindrance(0.05), Hindrance::GrowingAndFluctuating);
@@ -435,6 +441,23 @@ fn profile_trend_split_synthetic() {
     assert!(tr.fluctuation_floor > 0.01);
     assert_eq!(tr.hindrance(0.05), Hindrance::Unsettled);
     assert!(tr.describe(0.05, 0.2, None, 3).ends_with("run on"));
+
+    // A drift settling: bin 0 closes on its final value as 0.6 exp(-(t - 2) / 0.25) from 2 s
+    // on, so each window changes about 0.55 times the one before: the latest two pairs change
+    // less than half the earliest two, and the split waits.
+    let settling: Vec<Vec<f64>> = ts
+        .iter()
+        .map(|&t| vec![0.9 - 0.6 * (-(t - 2.0).max(0.0) / 0.25).exp(), 1.0, 0.5])
+        .collect();
+    let tr = split_trend(&ts, &settling, 0.2).unwrap();
+    println!("settling: {tr:?}");
+    assert_eq!(tr.hindrance(0.05), Hindrance::Unsettled);
+    assert!(tr.describe(0.05, 0.2, None, 3).contains("still settling"));
+
+    // At rest: the remainder is rounding and nothing is unsettled.
+    let rest: Vec<Vec<f64>> = ts.iter().map(|_| vec![0.3, 1.0, 0.7]).collect();
+    let tr = split_trend(&ts, &rest, 0.2).unwrap();
+    assert_eq!(tr.hindrance(0.05), Hindrance::Neither, "{tr:?}");
 
     // Not a well-formed series: nothing to split.
     let mut bad = noisy.clone();

@@ -14,7 +14,7 @@
 //!   Its floor is the snapshot-to-snapshot noise, which on the 0.09 m bins of Case 1 is 0.05-0.07
 //!   of s_max: at or above a 5 % tolerance, so it fails profiles that no longer change.
 
-use super::trend::{split_trend, TrendSplit};
+use super::trend::{split_trend, Hindrance, TrendSplit};
 use super::ProfileError;
 use serde::{Deserialize, Serialize};
 
@@ -160,9 +160,9 @@ pub struct StableState {
     /// The last windows split into trend and fluctuation (`super::trend`), to say what keeps the
     /// profile from passing; None on a series shorter than two windows.
     pub trend: Option<TrendSplit>,
-    /// The split as it stood at every counted snapshot with the fitted span behind it: (t, trend
-    /// per window, fluctuation floor), to show which of the two the drift's change comes down to.
-    pub trend_history: Vec<(f64, f64, f64)>,
+    /// The split as it stood at every counted snapshot with the fitted span behind it, to show
+    /// which part the drift's change comes down to.
+    pub trend_history: Vec<TrendPoint>,
 }
 
 impl StableState {
@@ -196,6 +196,16 @@ impl StableState {
         let split = self.trend.as_ref()?;
         Some(split.describe(self.tolerance, self.window_s, x_over_h, digits))
     }
+}
+
+/// The trend/fluctuation split at one snapshot (`super::trend`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TrendPoint {
+    pub t_s: f64,
+    pub trend_per_window: f64,
+    pub fluctuation_floor: f64,
+    /// What kept the profile from passing, or would have (by the rule's tolerance).
+    pub hindrance: Hindrance,
 }
 
 /// s/s_max averaged over the snapshots in (from_s, to_s].
@@ -287,8 +297,12 @@ pub fn detect_stable(
         trend_history: (0..times.len())
             .filter(|&j| series.keep[j])
             .filter_map(|j| {
-                split_trend(&times[..=j], &norm[..=j], window_s)
-                    .map(|s| (times[j], s.trend_per_window, s.fluctuation_floor))
+                split_trend(&times[..=j], &norm[..=j], window_s).map(|s| TrendPoint {
+                    t_s: times[j],
+                    trend_per_window: s.trend_per_window,
+                    fluctuation_floor: s.fluctuation_floor,
+                    hindrance: s.hindrance(tolerance),
+                })
             })
             .collect(),
     })

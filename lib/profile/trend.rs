@@ -27,6 +27,10 @@ pub const TREND_WINDOWS: usize = 5;
 /// follow the profile (`Hindrance::Unsettled`).
 pub const UNSETTLED_RATIO: f64 = 1.5;
 
+/// Change of the latest two window pairs over the earliest two below which the profile is taken
+/// to be still settling (`Hindrance::Unsettled`).
+pub const SETTLING_RATIO: f64 = 0.5;
+
 /// The last `TREND_WINDOWS` windows of a series split into a per-bin linear trend and the
 /// fluctuation a parabola leaves (the residuals).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -75,22 +79,16 @@ pub enum Hindrance {
     /// Neither alone exceeds it: the two add up, or the last pair of windows drew above the
     /// floor of the fluctuation.
     Neither,
-    /// The fit's remainder changes more from window to window than the profiles do (its floor
-    /// above `UNSETTLED_RATIO` times their median): the profile is still changing in a way no parabola over the span
-    /// follows, as while the drift forms, so the split says nothing: run on.
+    /// The profile's change is not steady over the span (`TrendSplit::unsettled`): it falls,
+    /// as while the drift forms, or jumps in a way no fit follows, so the split says nothing:
+    /// run on.
     Unsettled,
 }
 
 impl TrendSplit {
     /// Which part keeps a window-mean change from falling below `tolerance`.
     pub fn hindrance(&self, tolerance: f64) -> Hindrance {
-        // A fit that follows the profile leaves about as much change as the profile shows under
-        // a stationary fluctuation (the parabola takes 3 of some 20 degrees of freedom), less
-        // under a trend; 1.5 times as much is beyond the scatter of medians of 4 pairs drawn
-        // from the same windows (the drift forming on the coarse-grained Case 1: 2-3 times).
-        if median(self.profile_changes.clone())
-            .is_some_and(|m| self.fluctuation_floor > UNSETTLED_RATIO * m)
-        {
+        if self.unsettled() {
             return Hindrance::Unsettled;
         }
         match (
@@ -102,6 +100,24 @@ impl TrendSplit {
             (false, true) => Hindrance::Fluctuating,
             (false, false) => Hindrance::Neither,
         }
+    }
+
+    /// The split describes a steady state of change only if the profile's own change is steady
+    /// over the span. Two signs that it is not:
+    /// - it falls: the latest two pairs of windows change less than `SETTLING_RATIO` times the
+    ///   earliest two (the drift converging, as the coarse-grained Case 1 does up to about
+    ///   1.5 s; a steady series' pair changes scatter by some 20-30 %, not by half);
+    /// - the fit's remainder changes more than `UNSETTLED_RATIO` times the profile itself
+    ///   (under a steady fluctuation the two are about equal, the parabola taking 3 of some 20
+    ///   degrees of freedom; a jump inside the span, which no fit follows, goes far beyond).
+    fn unsettled(&self) -> bool {
+        let c = &self.profile_changes;
+        let falling = c.len() == TREND_WINDOWS - 1
+            && c[0] + c[1] < SETTLING_RATIO * (c[c.len() - 2] + c[c.len() - 1]);
+        // The absolute margin keeps a profile at rest, whose remainder is rounding, settled.
+        let unfit =
+            median(c.clone()).is_some_and(|m| self.fluctuation_floor > UNSETTLED_RATIO * m + 1e-9);
+        falling || unfit
     }
 
     /// One sentence for reports and logs, figures to `digits` decimals; `x_over_h` names the
@@ -126,8 +142,9 @@ impl TrendSplit {
             .filter(|&&c| c < tolerance)
             .count();
         let split = format!(
-            "over {:.2}-{:.2} s the fitted trend changes s/s_max by {:.d$} per {window_s} s at most \
-             ({at}{error}); the fluctuation about it alone gives the window-mean measure {:.d$} \
+            "over {:.2}-{:.2} s the mean trend changes s/s_max by {:.d$} per {window_s} s at most \
+             ({at}{error}); the fluctuation (what a parabola per bin leaves) alone gives the \
+             window-mean measure {:.d$} \
              (median of {} window pairs, {below} below the tolerance; residual r.m.s. {:.d$}, \
              lag-1 correlation {:.2})",
             self.from_s,
@@ -138,7 +155,6 @@ impl TrendSplit {
             self.residual_rms,
             self.residual_lag1_correlation
         );
-        let profile = median(self.profile_changes.clone()).unwrap_or(f64::NAN);
         let verdict: String = match self.hindrance(tolerance) {
             Hindrance::Growing => "the drift is still changing: running on may pass".into(),
             Hindrance::GrowingAndFluctuating => {
@@ -153,9 +169,13 @@ impl TrendSplit {
                     .into()
             }
             Hindrance::Unsettled => format!(
-                "the fit leaves much more change than the profile's own window means show (median \
-                 {profile:.d$}): the drift is still changing in a way the fit does not follow; \
-                 run on"
+                "the profile's own change is not steady over the span (its window pairs, latest \
+                 first: {}): the drift is still settling; run on",
+                self.profile_changes
+                    .iter()
+                    .map(|c| format!("{c:.d$}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
             Hindrance::Neither => {
                 "neither part alone exceeds the tolerance (they add up, or the last windows drew \
@@ -221,7 +241,7 @@ pub fn split_trend(times: &[f64], norm: &[Vec<f64>], window_s: f64) -> Option<Tr
         let y: Vec<f64> = rows.iter().map(|&j| norm[j][b]).collect();
         let y_mean = y.iter().sum::<f64>() / m;
         let slope = u.iter().zip(&y).map(|(u, y)| u * y).sum::<f64>() / s2;
-        let bend = if sq > 0.0 {
+        let bend = if sq > 1e-12 * s2 * s2 / m {
             q.iter().zip(&y).map(|(q, y)| q * y).sum::<f64>() / sq
         } else {
             0.0

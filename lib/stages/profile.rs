@@ -597,18 +597,24 @@ fn plot_convergence(run: &ProfileRun, dir: &Path) -> Result<Vec<PathBuf>, StageE
         SeriesKind::Points,
     ));
     if !st.trend_history.is_empty() {
-        let t: Vec<f64> = st.trend_history.iter().map(|h| h.0).collect();
+        let t: Vec<f64> = st.trend_history.iter().map(|h| h.t_s).collect();
         let fit_s = TREND_WINDOWS as f64 * st.window_s;
         chart.series.push(Series::new(
             &format!("trend per {} s ({fit_s} s fit)", st.window_s),
             t.clone(),
-            st.trend_history.iter().map(|h| h.1).collect(),
+            st.trend_history
+                .iter()
+                .map(|h| h.trend_per_window)
+                .collect(),
             SeriesKind::Line,
         ));
         chart.series.push(Series::new(
             "fluctuation floor of the means",
             t,
-            st.trend_history.iter().map(|h| h.2).collect(),
+            st.trend_history
+                .iter()
+                .map(|h| h.fluctuation_floor)
+                .collect(),
             SeriesKind::Line,
         ));
     }

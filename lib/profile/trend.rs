@@ -233,7 +233,6 @@ pub fn split_trend(times: &[f64], norm: &[Vec<f64>], window_s: f64) -> Option<Tr
     }
     let q: Vec<f64> = u.iter().map(|u| u * u - s2 / m - s3 / s2 * u).collect();
     let sq: f64 = q.iter().map(|q| q * q).sum();
-    let stt = s2;
 
     let mut residual = vec![vec![0.0; bins]; rows.len()];
     let mut slopes = Vec::with_capacity(bins);
@@ -281,27 +280,26 @@ pub fn split_trend(times: &[f64], norm: &[Vec<f64>], window_s: f64) -> Option<Tr
         .then(|| {
             median(
                 (0..bins)
-                    .map(|b| window_s * (sum_sq(b) / (n_eff - 3.0) / stt).sqrt())
+                    .map(|b| window_s * (sum_sq(b) / (n_eff - 3.0) / s2).sqrt())
                     .collect(),
             )
         })
         .flatten();
 
-    // The window-mean measure on the residuals, for each pair of windows inside the span.
-    let pair_changes = |t: &[f64], profiles: &[Vec<f64>]| -> Vec<f64> {
+    // The window-mean measure for each pair of windows inside the span: on the residuals (rows of
+    // the fit) and on the counted profiles themselves.
+    let pair_changes = |t: &[f64], profiles: &[Vec<f64>], counts: &dyn Fn(usize) -> bool| {
         (0..=TREND_WINDOWS - 2)
             .filter_map(|k| {
-                let all = |_: usize| true;
-                let last = mean_in(t, profiles, all, boundary(k + 1), boundary(k))?;
-                let before = mean_in(t, profiles, all, boundary(k + 2), boundary(k + 1))?;
+                let last = mean_in(t, profiles, counts, boundary(k + 1), boundary(k))?;
+                let before = mean_in(t, profiles, counts, boundary(k + 2), boundary(k + 1))?;
                 Some(max_abs_diff(&last, &before))
             })
-            .collect()
+            .collect::<Vec<f64>>()
     };
-    let fluctuation_changes = pair_changes(&t_fit, &residual);
+    let fluctuation_changes = pair_changes(&t_fit, &residual, &|_| true);
     let fluctuation_floor = median(fluctuation_changes.clone())?;
-    let fitted: Vec<Vec<f64>> = rows.iter().map(|&j| norm[j].clone()).collect();
-    let profile_changes = pair_changes(&t_fit, &fitted);
+    let profile_changes = pair_changes(times, norm, &|j| keep[j]);
     let residual_rms = (total_sq / (rows.len() * bins) as f64).sqrt();
 
     Some(TrendSplit {

@@ -145,15 +145,16 @@ fn throughput() {
 /// Cost of one contact evaluation in isolation (no memory traffic).
 fn kernel() {
     use snowdrift::dem::contact::{
-        CdtRolling, ContactInput, ContactLaw, HertzMindlin, LinearAreaCohesion,
+        CdtRolling, ContactInput, ContactLaw, HertzMindlin, LinearCohesion,
     };
     use snowdrift::dem::MaterialTable;
     let mats = MaterialTable::zhao2016();
     let pp = *mats.pair(0, 0);
     let law = HertzMindlin {
-        cohesion: LinearAreaCohesion,
+        cohesion: LinearCohesion::default(),
         rolling: CdtRolling,
         clip_attractive: false,
+        friction_normal_force: Default::default(),
     };
     let mut h = [1e-7, 0.0, 0.0];
     let mut acc = 0.0;

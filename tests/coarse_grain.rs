@@ -9,9 +9,7 @@ mod common;
 use common::fall::{self, D, MU_F, RHO_F, RHO_P};
 use snowdrift::coupling::drag::{DragLaw, Parcel, SchillerNaumann};
 use snowdrift::coupling::{Coupler, CouplingConfig, DragModel, FluidProps, ParticleState};
-use snowdrift::dem::contact::{
-    CdtRolling, ContactInput, ContactLaw, HertzMindlin, LinearAreaCohesion,
-};
+use snowdrift::dem::contact::{CdtRolling, ContactInput, ContactLaw, HertzMindlin, LinearCohesion};
 use snowdrift::dem::{CoarseGrain, DiameterDistribution, MaterialTable};
 use snowdrift::mesh::Grid;
 use snowdrift::scene::{Scene, SceneError};
@@ -143,14 +141,16 @@ fn contact_and_cohesion_forces_scale_as_l_squared_at_the_similar_overlap() {
     let t = MaterialTable::zhao2016();
     let pp = *t.pair(0, 0);
     let law = HertzMindlin {
-        cohesion: LinearAreaCohesion,
+        cohesion: LinearCohesion::default(),
         rolling: CdtRolling,
         clip_attractive: false,
+        friction_normal_force: Default::default(),
     };
     let elastic = HertzMindlin {
         cohesion: snowdrift::dem::contact::NoCohesion,
         rolling: CdtRolling,
         clip_attractive: false,
+        friction_normal_force: Default::default(),
     };
     let input = |l: f64| {
         let r = 0.5 * l * D;

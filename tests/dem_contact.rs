@@ -54,6 +54,7 @@ fn spec(cohesion: bool, rolling: bool, clip: bool) -> ContactModelSpec {
             RollingKind::None
         },
         clip_attractive: clip,
+        ..Default::default()
     }
 }
 
@@ -539,8 +540,10 @@ fn coupled_overlap_limit_is_the_hertz_impact_at_the_reference_wind() {
     )
     .unwrap();
     let v_b = ls.scene.inlet.reference_speed_m_s;
-    let limit =
-        snowdrift::stages::dem_setup::coupled_blowup_limits(&ls.scene, &snow).max_overlap_ratio;
+    let table = snowdrift::stages::dem_setup::material_table(&ls.scene).unwrap();
+    let dt = snowdrift::stages::dem_setup::time_step(&ls, &table, None, false).unwrap();
+    let limit = snowdrift::stages::dem_setup::coupled_blowup_limits(&ls.scene, &snow, &dt)
+        .max_overlap_ratio;
     let hertz = snowdrift::stages::dem_setup::wall_impact_overlap_ratio(&snow, v_b);
     println!("overlap/R at 2.9 m/s {at_2_9:.4}; at v_b = {v_b} m/s {hertz:.4}, limit {limit:.4}");
     assert!((at_2_9 - 0.1).abs() < 0.003, "{at_2_9}");

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 
 use super::blowup::{BlowupError, BlowupLimits, KeMonitor};
 use super::contact::{
-    CdtRolling, CohesionKind, ContactModelSpec, HertzMindlin, LinearAreaCohesion, NoCohesion,
+    CdtRolling, CohesionKind, ContactModelSpec, HertzMindlin, LinearCohesion, NoCohesion,
     NoRolling, RollingKind,
 };
 use super::forces::{compute_forces, half_kick, FusedKick, KickSummary, OverlapPeak};
@@ -344,6 +344,7 @@ impl World {
                     cohesion: $c,
                     rolling: $r,
                     clip_attractive: spec.clip_attractive,
+                    friction_normal_force: spec.friction_normal_force,
                 };
                 compute_forces(
                     &law,
@@ -364,9 +365,12 @@ impl World {
             }};
         }
         // Dispatch once per evaluation into a monomorphised kernel.
+        let linear = LinearCohesion {
+            area: spec.cohesion_area,
+        };
         match (spec.cohesion, spec.rolling) {
-            (CohesionKind::LinearArea, RollingKind::Cdt) => run!(LinearAreaCohesion, CdtRolling),
-            (CohesionKind::LinearArea, RollingKind::None) => run!(LinearAreaCohesion, NoRolling),
+            (CohesionKind::LinearArea, RollingKind::Cdt) => run!(linear, CdtRolling),
+            (CohesionKind::LinearArea, RollingKind::None) => run!(linear, NoRolling),
             (CohesionKind::None, RollingKind::Cdt) => run!(NoCohesion, CdtRolling),
             (CohesionKind::None, RollingKind::None) => run!(NoCohesion, NoRolling),
         }

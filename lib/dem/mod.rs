@@ -64,7 +64,9 @@ pub mod walls;
 
 pub use blowup::{BlowupError, BlowupLimits};
 pub use coarse_grain::CoarseGrain;
-pub use contact::{CohesionKind, ContactModelSpec, NormalKind, RollingKind};
+pub use contact::{
+    CohesionArea, CohesionKind, ContactModelSpec, FrictionNormalForce, NormalKind, RollingKind,
+};
 pub use integrator::{rayleigh_time_step, DemConfig, PhaseTimings, StepInfo, World};
 pub use material::{Interaction, Material, MaterialTable, PairParams};
 pub use particles::{DiameterDistribution, Particles};

@@ -21,6 +21,7 @@
 //! so h_c(A w^2, A g) applies. A is measured with a small bed (benches/dem_throughput.rs
 //! `stability` mode) and documented in [`StabilityParams::mode_factor`].
 
+use super::contact::CohesionArea;
 use super::material::{beta_from_restitution, Interaction, Material, PairParams};
 
 /// Inputs of the analysis (plain data; `for_bed` fills the usual values).
@@ -33,6 +34,8 @@ pub struct StabilityParams {
     pub r_min_m: f64,
     /// Cohesion on (linear_area) or off.
     pub cohesion: bool,
+    /// The area the linear cohesion acts through (`dem::contact::cohesion`).
+    pub cohesion_area: CohesionArea,
     /// |g| [m/s^2].
     pub gravity_m_s2: f64,
     /// Bed depth [m] for the overburden load on the deepest contacts (0: a single layer).
@@ -78,6 +81,7 @@ impl StabilityParams {
             interaction,
             r_min_m,
             cohesion,
+            cohesion_area: CohesionArea::default(),
             gravity_m_s2: 9.81,
             bed_depth_m,
             solid_fraction: 0.6,
@@ -124,33 +128,38 @@ pub fn analyse(p: &StabilityParams) -> StabilityAnalysis {
     let m = mat.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let m_star = 0.5 * m;
     let kh = 4.0 / 3.0 * pp.e_star * r_star.sqrt();
-    let kc = if p.cohesion {
-        p.interaction.cohesion_energy_density_j_m3 * std::f64::consts::PI * r_star
-    } else {
-        0.0
-    };
     // Overburden per contact: f = 4 pi r^2 p / (z phi) from the Cauchy stress of a packing,
     // p = phi rho_p g h (the deepest layer); at least one grain's weight.
     let pressure = p.solid_fraction * mat.density_kg_m3 * p.gravity_m_s2 * p.bed_depth_m;
     let f_load = (4.0 * std::f64::consts::PI * r * r * pressure
         / (p.coordination * p.solid_fraction))
         .max(m * p.gravity_m_s2);
-    // Solve kh d^1.5 - kc d = f_load on [delta_c, ...] by bisection (monotone there).
-    let delta_c = (kc / kh).powi(2);
-    let g = |d: f64| kh * d.powf(1.5) - kc * d - f_load;
-    let (mut lo, mut hi) = (delta_c, delta_c.max(1e-12));
-    while g(hi) < 0.0 {
-        hi *= 2.0;
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if g(mid) < 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
+    let k = if p.cohesion {
+        p.interaction.cohesion_energy_density_j_m3
+    } else {
+        0.0
+    };
+    // The cohesion's slope d(K A)/d delta: K c pi R* for the linear areas A = c pi R* delta
+    // (c = 1 Hertz, 4 EDEM's original between grains); the intersection disc's at rest.
+    let linear_slope = match p.cohesion_area {
+        CohesionArea::Hertz => Some(k * std::f64::consts::PI * r_star),
+        CohesionArea::EdemLinearV1 => Some(4.0 * (k * std::f64::consts::PI * r_star)),
+        CohesionArea::Sjkr => None,
+    };
+    let (delta, kc) = match linear_slope {
+        Some(kc) => (linear_resting_overlap(kh, kc, f_load), kc),
+        None => {
+            let law = CohesiveContact {
+                e_star: pp.e_star,
+                r_i: r,
+                r_j: r,
+                k_coh_j_m3: k,
+                area: p.cohesion_area,
+            };
+            let d = law.resting_overlap(f_load);
+            (d, law.cohesion_slope(d))
         }
-    }
-    let delta = 0.5 * (lo + hi);
+    };
     let delta_weight = (m * p.gravity_m_s2 / kh).powf(2.0 / 3.0);
     let sqrt_rd = (r_star * delta).sqrt();
     let s_n = 2.0 * pp.e_star * sqrt_rd;
@@ -185,6 +194,88 @@ pub fn analyse(p: &StabilityParams) -> StabilityAnalysis {
         h_bed_s: h_bed,
         critical_fraction: crit,
         safe_fraction: p.safety * crit,
+    }
+}
+
+/// The root of kh d^1.5 - kc d = f_load above delta_c = (kc/kh)^2, by bisection (monotone
+/// there).
+fn linear_resting_overlap(kh: f64, kc: f64, f_load: f64) -> f64 {
+    let delta_c = (kc / kh).powi(2);
+    let g = |d: f64| kh * d.powf(1.5) - kc * d - f_load;
+    let (mut lo, mut hi) = (delta_c, delta_c.max(1e-12));
+    while g(hi) < 0.0 {
+        hi *= 2.0;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// One contact of Hertz elasticity and linear cohesion at rest: where the elastic force
+/// (4/3) E* sqrt(R*) delta^1.5 balances the cohesion K A(delta) plus a compressive load.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CohesiveContact {
+    /// Effective Young's modulus of the pair [Pa].
+    pub e_star: f64,
+    /// Radii [m]; `r_j = 0` is a wall.
+    pub r_i: f64,
+    pub r_j: f64,
+    /// Cohesion energy density [J/m^3] (0: no cohesion).
+    pub k_coh_j_m3: f64,
+    pub area: CohesionArea,
+}
+
+impl CohesiveContact {
+    pub fn r_star(&self) -> f64 {
+        if self.r_j == 0.0 {
+            self.r_i
+        } else {
+            super::material::effective(self.r_i, self.r_j)
+        }
+    }
+    /// Elastic minus cohesive force [N] at overlap `delta` (positive: repulsive).
+    pub fn net_force(&self, delta: f64) -> f64 {
+        let rs = self.r_star();
+        4.0 / 3.0 * self.e_star * rs.sqrt() * delta.powf(1.5)
+            - self.k_coh_j_m3 * self.area.area(self.r_i, self.r_j, rs, delta)
+    }
+    /// d(K A)/d delta [N/m] at `delta` (central difference; exact for the linear areas up to
+    /// rounding).
+    pub fn cohesion_slope(&self, delta: f64) -> f64 {
+        let rs = self.r_star();
+        let h = 1e-6 * delta.max(1e-12);
+        let a = |d: f64| self.k_coh_j_m3 * self.area.area(self.r_i, self.r_j, rs, d);
+        (a(delta + h) - a((delta - h).max(0.0))) / (delta + h - (delta - h).max(0.0))
+    }
+    /// The stable resting overlap under a compressive load `f_load_n` [N] (0: cohesion alone,
+    /// the equilibrium delta_c; for A = c pi R* delta, delta_c = (3 pi c K sqrt(R*)/(4 E*))^2).
+    /// The net force is negative just above zero overlap and rises monotonically past its
+    /// minimum; the root above that minimum is the stable one.
+    pub fn resting_overlap(&self, f_load_n: f64) -> f64 {
+        let g = |d: f64| self.net_force(d) - f_load_n;
+        let mut hi = 1e-12 * self.r_i;
+        while g(hi) <= 0.0 {
+            hi *= 2.0;
+            if hi > 10.0 * self.r_i {
+                return f64::INFINITY;
+            }
+        }
+        let mut lo = 0.5 * hi;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
     }
 }
 

@@ -22,6 +22,8 @@ pub mod names {
     pub const CONTACT: &[&str] = &["hertz_mindlin"];
     pub const COHESION: &[&str] = &["linear_area", "none"];
     pub const ROLLING: &[&str] = &["cdt", "none"];
+    pub const COHESION_AREA: &[&str] = &crate::dem::CohesionArea::NAMES;
+    pub const FRICTION_NORMAL_FORCE: &[&str] = &crate::dem::FrictionNormalForce::NAMES;
     pub const DRAG: &[&str] = &["zhao2016", "schiller_naumann", "di_felice", "gidaspow"];
     pub const VOID_FRACTION: &[&str] = &["divided", "diffused"];
     pub const DISPERSION: &[&str] = &["none", "drw"];

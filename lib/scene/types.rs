@@ -160,6 +160,26 @@ pub struct Dem {
     /// Cohesion model by name. Default linear cohesion F = K A, Eq. (23).
     #[serde(default = "d::cohesion")]
     pub cohesion: String,
+    /// The area A of the linear cohesion F = K A, Eq. (23), by name: "hertz" (pi R* delta),
+    /// "edem_linear_v1" (EDEM's original Linear Cohesion, 4 pi R* delta between grains and
+    /// 2 pi R* delta at a wall) or "sjkr" (LIGGGHTS' intersection disc). Default "hertz"
+    /// (`lib/dem/contact/cohesion.rs` states each). Left out of the written scene at the
+    /// default, so fingerprints of older scenes are unchanged.
+    #[serde(
+        default = "d::cohesion_area",
+        skip_serializing_if = "d::is_default_cohesion_area"
+    )]
+    pub cohesion_area: String,
+    /// The normal force that caps the tangential force (Eq. (17)) and scales the rolling torque:
+    /// "contact" (the spring-damper force of Eq. (15) before cohesion, as the paper writes and
+    /// EDEM computes) or "net" (after cohesion, in absolute value, as LIGGGHTS'
+    /// `tangential_reduce off`). Default "net" (`lib/dem/contact/hertz_mindlin.rs`). Left out of
+    /// the written scene at the default.
+    #[serde(
+        default = "d::friction_normal_force",
+        skip_serializing_if = "d::is_default_friction_normal_force"
+    )]
+    pub friction_normal_force: String,
     /// Rolling-friction model by name. Default constant directional torque (EDEM type A).
     #[serde(default = "d::rolling")]
     pub rolling: String,
@@ -343,6 +363,18 @@ pub(crate) mod d {
     }
     pub fn rolling() -> String {
         "cdt".into()
+    }
+    pub fn cohesion_area() -> String {
+        "hertz".into()
+    }
+    pub fn is_default_cohesion_area(s: &str) -> bool {
+        s == cohesion_area()
+    }
+    pub fn friction_normal_force() -> String {
+        "net".into()
+    }
+    pub fn is_default_friction_normal_force(s: &str) -> bool {
+        s == friction_normal_force()
     }
     pub fn skin_fraction() -> f64 {
         0.2

@@ -195,6 +195,12 @@ pub(super) fn check(s: &Scene, file: &Path) -> Result<(), SceneError> {
     c.name("dem.contact", &dm.contact, names::CONTACT)?;
     c.name("dem.cohesion", &dm.cohesion, names::COHESION)?;
     c.name("dem.rolling", &dm.rolling, names::ROLLING)?;
+    c.name("dem.cohesion_area", &dm.cohesion_area, names::COHESION_AREA)?;
+    c.name(
+        "dem.friction_normal_force",
+        &dm.friction_normal_force,
+        names::FRICTION_NORMAL_FORCE,
+    )?;
     c.range(
         "dem.skin_fraction",
         dm.skin_fraction,

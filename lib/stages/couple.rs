@@ -372,6 +372,7 @@ impl CoupledRun {
         let blowup = dem_setup::coupled_blowup_limits(
             &ls.scene,
             &table.materials[PARTICLE_MATERIAL as usize],
+            &dt,
         );
         let mut world = dem_setup::empty_world(ls, grid, table, &dt)?;
         world.config.blowup = blowup;
@@ -451,6 +452,7 @@ impl CoupledRun {
         let blowup = dem_setup::coupled_blowup_limits(
             &ls.scene,
             &table.materials[PARTICLE_MATERIAL as usize],
+            &dt,
         );
         let mut world = dem_setup::empty_world(ls, grid, table, &dt)?;
         world.config.blowup = blowup;
@@ -891,6 +893,50 @@ impl CoupledRun {
     }
 }
 
+/// The cost log of a run folder: one row per invocation of the coupled stage, appended, so that
+/// a run resumed across sessions and machines keeps the wall time of each stretch.
+pub const COST_LOG: &str = "cost.tsv";
+
+/// Append this invocation's stretch of simulated time and what it cost to `dir/cost.tsv`.
+fn log_cost(
+    dir: &Path,
+    t0_s: f64,
+    t1_s: f64,
+    wall_s: f64,
+    t: &Timings,
+    dem_steps: u64,
+) -> Result<(), StageError> {
+    use std::io::Write;
+    let path = dir.join(COST_LOG);
+    let new = !path.exists();
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .map_err(|e| StageError {
+            code: 1,
+            message: format!("{}: {e}", path.display()),
+        })?;
+    let mut text = String::new();
+    if new {
+        text.push_str(
+            "t_start_s\tt_end_s\twall_s\tdem_s\tair_s\tcoupling_s\tio_s\tdem_steps\tthreads\n",
+        );
+    }
+    text.push_str(&format!(
+        "{t0_s:.6}\t{t1_s:.6}\t{wall_s:.3}\t{:.3}\t{:.3}\t{:.3}\t{:.3}\t{dem_steps}\t{}\n",
+        t.dem_s,
+        t.air_s,
+        t.coupling_s,
+        t.io_s,
+        rayon::current_num_threads()
+    ));
+    f.write_all(text.as_bytes()).map_err(|e| StageError {
+        code: 1,
+        message: format!("{}: {e}", path.display()),
+    })
+}
+
 /// Summary of a coupled run.
 #[derive(Clone, Debug)]
 pub struct CoupleSummary {
@@ -1007,6 +1053,15 @@ pub fn run(
             last_ckpt = p.clone();
             if stopping || budget {
                 bar.finish();
+                let steps = (run.clock.coupling_counter - start_counter) * run.n_sub as u64;
+                log_cost(
+                    dir,
+                    t_sim0,
+                    run.clock.time_s,
+                    started.elapsed().as_secs_f64(),
+                    &run.timings,
+                    steps,
+                )?;
                 let why = if stopping {
                     "stopped by signal"
                 } else {
@@ -1021,6 +1076,15 @@ pub fn run(
         }
     }
     bar.finish();
+    let steps = (run.clock.coupling_counter - start_counter) * run.n_sub as u64;
+    log_cost(
+        dir,
+        t_sim0,
+        run.clock.time_s,
+        started.elapsed().as_secs_f64(),
+        &run.timings,
+        steps,
+    )?;
     run.series
         .write_csv(&dir.join("diagnostics.csv"))
         .map_err(|e| StageError {

@@ -3,11 +3,11 @@
 //! bed settled by one is exactly the world the other continues.
 
 use crate::cli::StageError;
-use crate::dem::stability::{analyse, StabilityAnalysis, StabilityParams};
+use crate::dem::stability::{analyse, CohesiveContact, StabilityAnalysis, StabilityParams};
 use crate::dem::walls::stepped_roof;
 use crate::dem::{
-    rayleigh_time_step, BlowupLimits, CoarseGrain, ContactModelSpec, DemConfig, DemRng,
-    DiameterDistribution, Domain, Interaction, Material, MaterialTable, World,
+    rayleigh_time_step, BlowupLimits, CoarseGrain, CohesionArea, ContactModelSpec, DemConfig,
+    DemRng, DiameterDistribution, Domain, Interaction, Material, MaterialTable, World,
 };
 use crate::mesh::{self, Grid};
 use crate::scene::{InteractionProps, LoadedScene, MaterialLibrary, MaterialProps, Scene};
@@ -30,6 +30,38 @@ pub struct TimeStep {
     pub analysis: StabilityAnalysis,
     /// How the fraction was chosen, for the log.
     pub origin: String,
+    /// The deepest resting overlap the contact laws imply, relative to the smallest radius.
+    pub resting: RestingOverlap,
+}
+
+/// Largest resting overlap / radius a scene may imply: Hertz theory assumes a contact circle
+/// small against the radius, and the tangential stiffness, the damping and the torque arms are
+/// taken at the undeformed radius; at 0.3 R the contact radius is already 0.55 R.
+pub const MAX_RESTING_OVERLAP_RATIO: f64 = 0.3;
+
+/// Margin of the overlap detector above the deepest resting overlap: the default limit of a
+/// bed without cohesion, whose resting overlaps are near zero (`BlowupLimits::default`).
+pub const OVERLAP_MARGIN_RATIO: f64 = 0.1;
+
+/// The resting overlaps of a scene's contact laws, relative to the smallest radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RestingOverlap {
+    /// The deepest grain-grain contact of the bed: cohesion plus the overburden (the stability
+    /// analysis' `delta_rest_m`).
+    pub grain_ratio: f64,
+    /// A grain resting on a wall under cohesion and its own weight.
+    pub wall_ratio: f64,
+}
+
+impl RestingOverlap {
+    pub fn max_ratio(&self) -> f64 {
+        self.grain_ratio.max(self.wall_ratio)
+    }
+    /// The overlap detector's limit: the deepest resting overlap plus the margin, never below
+    /// the default.
+    pub fn overlap_limit(&self) -> f64 {
+        (self.max_ratio() + OVERLAP_MARGIN_RATIO).max(BlowupLimits::default().max_overlap_ratio)
+    }
 }
 
 fn material(name: &str, m: &MaterialProps) -> Material {
@@ -100,14 +132,50 @@ pub fn time_step(
         pm.poisson_ratio,
     );
     let cohesion = s.dem.cohesion != "none";
-    let params = StabilityParams::for_bed(
-        pm.clone(),
-        *table.interaction(PARTICLE_MATERIAL as usize, PARTICLE_MATERIAL as usize),
-        r_min,
-        cohesion,
-        s.settle.initial_depth_m.max(2.0 * d.mean_m),
-    );
+    let area = CohesionArea::from_name(&s.dem.cohesion_area).map_err(|e| {
+        StageError::bad_input(format!("{}: [dem] cohesion_area: {e}", ls.path.display()))
+    })?;
+    let params = StabilityParams {
+        cohesion_area: area,
+        ..StabilityParams::for_bed(
+            pm.clone(),
+            *table.interaction(PARTICLE_MATERIAL as usize, PARTICLE_MATERIAL as usize),
+            r_min,
+            cohesion,
+            s.settle.initial_depth_m.max(2.0 * d.mean_m),
+        )
+    };
     let analysis = analyse(&params);
+    let resting = resting_overlap(table, &analysis, r_min, cohesion, area, s.air.gravity_m_s2);
+    if resting.max_ratio().is_nan() || resting.max_ratio() > MAX_RESTING_OVERLAP_RATIO {
+        let (what, ratio) = if resting.grain_ratio >= resting.wall_ratio {
+            (
+                "between two grains (cohesion and the overburden)",
+                resting.grain_ratio,
+            )
+        } else {
+            ("of a grain on a wall", resting.wall_ratio)
+        };
+        let pw = format!("{}-{}", s.materials.particle, s.materials.wall);
+        let pp = format!("{0}-{0}", s.materials.particle);
+        return Err(StageError::bad_input(format!(
+            "{}: [dem] cohesion = \"{}\", cohesion_area = \"{}\" with \
+             interaction.{pp}.cohesion_energy_density_j_m3 = {} and interaction.{pw}.\
+             cohesion_energy_density_j_m3 = {} ({}) imply a resting overlap {what} of {ratio:.3} \
+             of the radius; allowed: at most {MAX_RESTING_OVERLAP_RATIO} (Hertz contact); lower \
+             K or choose a smaller area",
+            ls.path.display(),
+            s.dem.cohesion,
+            s.dem.cohesion_area,
+            table
+                .interaction(PARTICLE_MATERIAL as usize, PARTICLE_MATERIAL as usize)
+                .cohesion_energy_density_j_m3,
+            table
+                .interaction(PARTICLE_MATERIAL as usize, WALL_MATERIAL as usize)
+                .cohesion_energy_density_j_m3,
+            s.materials.file,
+        )));
+    }
     let (fraction, origin) = match requested.or(s.dem.dt_fraction) {
         None => (analysis.safe_fraction, "chosen by the stability analysis (safe fraction)".to_string()),
         Some(f) if f > analysis.critical_fraction && !allow_unstable => {
@@ -133,15 +201,50 @@ pub fn time_step(
         dt_s: fraction * t_r,
         analysis,
         origin,
+        resting,
     })
 }
 
+/// The resting overlaps of the scene's laws (see [`RestingOverlap`]).
+pub fn resting_overlap(
+    table: &MaterialTable,
+    analysis: &StabilityAnalysis,
+    r_min_m: f64,
+    cohesion: bool,
+    area: CohesionArea,
+    gravity_m_s2: f64,
+) -> RestingOverlap {
+    let (p, w) = (PARTICLE_MATERIAL as usize, WALL_MATERIAL as usize);
+    let pm = &table.materials[p];
+    let k = if cohesion {
+        table.interaction(p, w).cohesion_energy_density_j_m3
+    } else {
+        0.0
+    };
+    let on_wall = CohesiveContact {
+        e_star: table.pair(p, w).e_star,
+        r_i: r_min_m,
+        r_j: 0.0,
+        k_coh_j_m3: k,
+        area,
+    };
+    let weight =
+        pm.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * r_min_m.powi(3) * gravity_m_s2;
+    RestingOverlap {
+        grain_ratio: analysis.delta_rest_m / r_min_m,
+        wall_ratio: on_wall.resting_overlap(weight) / r_min_m,
+    }
+}
+
 /// The blow-up detector's limits: the defaults, with the kinetic-energy floor per particle
-/// scaled by the l^3 grains of a parcel (the same grain speed; l = 1 leaves it unchanged).
-pub fn blowup_limits(s: &Scene) -> BlowupLimits {
+/// scaled by the l^3 grains of a parcel (the same grain speed; l = 1 leaves it unchanged) and
+/// the overlap limit above the scene's own resting overlap ([`RestingOverlap::overlap_limit`]):
+/// a fixed 0.1 R fires on a bed at rest once cohesion holds its contacts deeper than that.
+pub fn blowup_limits(s: &Scene, dt: &TimeStep) -> BlowupLimits {
     let d = BlowupLimits::default();
     BlowupLimits {
         ke_floor_j: d.ke_floor_j * coarse_grain(s).grains_per_parcel(),
+        max_overlap_ratio: dt.resting.overlap_limit(),
         ..d
     }
 }
@@ -160,8 +263,8 @@ pub fn blowup_limits(s: &Scene) -> BlowupLimits {
 /// 0.1 and at most 0.9. For Zhao et al.'s snow (E = 2.86e5 Pa, 30 kg/m^3) 0.1 is reached
 /// at 2.9 m/s: Case 1 (l = 2) stopped at t = 0.26 s on a parcel at 0.104 against the step's
 /// wall. At 24 m/s the limit is 0.66; a numerical blow-up grows past any of these.
-pub fn coupled_blowup_limits(s: &Scene, particle: &Material) -> BlowupLimits {
-    let b = blowup_limits(s);
+pub fn coupled_blowup_limits(s: &Scene, particle: &Material, dt: &TimeStep) -> BlowupLimits {
+    let b = blowup_limits(s, dt);
     let d = diameters(s).mean_m;
     let m = particle.density_kg_m3 * std::f64::consts::PI / 6.0 * d * d * d;
     let v = 0.1 * s.inlet.reference_speed_m_s;
@@ -195,6 +298,7 @@ pub fn empty_world(
         &s.dem.rolling,
         s.dem.clip_attractive,
     )
+    .and_then(|c| c.with_cohesion_reading(&s.dem.friction_normal_force, &s.dem.cohesion_area))
     .map_err(|e| StageError::bad_input(format!("{}: [dem]: {e}", ls.path.display())))?;
     let config = DemConfig {
         dt_s: dt.dt_s,
@@ -209,7 +313,7 @@ pub fn empty_world(
         skin_m: s.dem.skin_fraction * diameters(s).mean_m,
         skin_horizon_steps: s.dem.skin_horizon_steps,
         contact,
-        blowup: blowup_limits(s),
+        blowup: blowup_limits(s, dt),
     };
     let walls = stepped_roof(
         x0,

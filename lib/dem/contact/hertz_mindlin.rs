@@ -1,5 +1,24 @@
 //! Hertz-Mindlin with restitution-based damping (EDEM "Hertz-Mindlin (no slip)", LIGGGHTS
 //! `normal hertz` + `tangential history`), DESIGN §3.
+//!
+//! Formula: F_n = (4/3) E* sqrt(R*) delta^1.5 - c_n v_n (Eqs. (15), (19)), c_n = -2 sqrt(5/6)
+//! beta sqrt(S_n m*); F_t = -S_t xi - c_t v_t, |F_t| <= mu_s F_cap (Eqs. (17), (20)); then the
+//! cohesion of Eq. (23) is added to the normal force and the rolling torque of the rolling law.
+//!
+//! The Coulomb and rolling caps (`[dem] friction_normal_force`):
+//! - `contact`: F_cap = max(F_n, 0), the spring-damper force of Eq. (15) before cohesion. This
+//!   is Eq. (17) as the paper writes it, and EDEM's reading, where linear cohesion is an
+//!   additional model that adds a normal force after the base model has limited its own
+//!   tangential force. A resting cohesive contact then resists sliding and rolling with the
+//!   elastic force that balances the cohesion, not with the overburden alone.
+//! - `net`: F_cap = |F_n - F_c|, the net normal force after cohesion (LIGGGHTS with
+//!   `tangential_reduce off`). At a resting cohesive contact the elastic force nearly balances
+//!   the cohesion, so the cap is of the order of the overburden; and a contact pulled into net
+//!   tension gains capacity the further it is pulled (the absolute value). Kept for comparison
+//!   with runs made before the choice existed.
+//!
+//! Reference: Tsuji et al. (1992) damping; EDEM Hertz-Mindlin (no slip) documentation.
+//! Restrictions: spheres; small overlaps (the stages refuse resting overlaps above 0.3 R).
 
 use super::{CohesionLaw, ContactInput, ContactLaw, ContactOutput, RollingLaw};
 use crate::dem::material::PairParams;
@@ -16,6 +35,35 @@ pub struct HertzMindlin<C: CohesionLaw, R: RollingLaw> {
     pub rolling: R,
     /// Clip a negative elastic + damping normal force to zero before cohesion is added.
     pub clip_attractive: bool,
+    /// Which normal force caps the tangential force and scales the rolling torque.
+    pub friction_normal_force: FrictionNormalForce,
+}
+
+/// The normal force of the Coulomb cap of Eq. (17) and of the rolling torque (module doc).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FrictionNormalForce {
+    /// max(spring-damper force, 0), before cohesion: Eq. (17) as written, EDEM.
+    Contact,
+    /// |spring-damper force - cohesion|: LIGGGHTS `tangential_reduce off`.
+    #[default]
+    Net,
+}
+
+impl FrictionNormalForce {
+    pub const NAMES: [&'static str; 2] = ["contact", "net"];
+    pub fn from_name(s: &str) -> Result<Self, String> {
+        match s {
+            "contact" => Ok(FrictionNormalForce::Contact),
+            "net" => Ok(FrictionNormalForce::Net),
+            _ => Err(format!(
+                "unknown friction normal force '{s}'; valid: {}",
+                Self::NAMES.join(", ")
+            )),
+        }
+    }
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
 }
 
 impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
@@ -40,9 +88,12 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
         if self.clip_attractive && f_n < 0.0 {
             f_n = 0.0;
         }
-        // Eq. (23); the tangential and rolling caps see the cohesive reduction, as LIGGGHTS does
-        // by default (`tangential_reduce off`).
-        f_n -= self.cohesion.force(p.k_coh, c.r_star, delta);
+        let f_contact = f_n;
+        f_n -= self.cohesion.force(p.k_coh, c);
+        let f_cap = match self.friction_normal_force {
+            FrictionNormalForce::Contact => f_contact.max(0.0),
+            FrictionNormalForce::Net => f_n.abs(),
+        };
 
         // Tangential spring with history (Mindlin, Eq. (17)): rotate the stored displacement into
         // the current tangent plane keeping its length, then add this step's slip.
@@ -54,7 +105,7 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
             h = scale(h, (h_old2 / h_new2).sqrt());
         }
         h = add(h, scale(v_t, c.dt));
-        let f_t_max = p.mu_s * f_n.abs();
+        let f_t_max = p.mu_s * f_cap;
         let f_spring2 = s_t * s_t * norm2(h);
         let f_t = if f_spring2 > f_t_max * f_t_max {
             // Coulomb slip, Eq. (17): cap the spring at mu_s |F_n| and shrink the history to it.
@@ -72,7 +123,7 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
         let nxf = cross(n, f_t);
         let (tr_i, tr_j) = self.rolling.torques(
             p.mu_r,
-            f_n.abs(),
+            f_cap,
             c.r_i,
             c.r_j,
             c.w_rel,

@@ -10,8 +10,8 @@ mod cohesion;
 mod hertz_mindlin;
 mod rolling;
 
-pub use cohesion::{CohesionLaw, LinearAreaCohesion, NoCohesion};
-pub use hertz_mindlin::HertzMindlin;
+pub use cohesion::{CohesionArea, CohesionLaw, LinearCohesion, NoCohesion};
+pub use hertz_mindlin::{FrictionNormalForce, HertzMindlin};
 pub use rolling::{CdtRolling, NoRolling, RollingLaw};
 
 use super::material::PairParams;
@@ -130,6 +130,10 @@ pub struct ContactModelSpec {
     /// Clip a negative (attractive) elastic + damping normal force to zero (LIGGGHTS
     /// `limitForce on`). Default false: the realised restitution then equals the input.
     pub clip_attractive: bool,
+    /// The normal force of the Coulomb and rolling caps (see `hertz_mindlin`).
+    pub friction_normal_force: FrictionNormalForce,
+    /// The area of the linear cohesion (see `cohesion`).
+    pub cohesion_area: CohesionArea,
 }
 
 impl Default for ContactModelSpec {
@@ -140,11 +144,14 @@ impl Default for ContactModelSpec {
             cohesion: CohesionKind::LinearArea,
             rolling: RollingKind::Cdt,
             clip_attractive: false,
+            friction_normal_force: FrictionNormalForce::default(),
+            cohesion_area: CohesionArea::default(),
         }
     }
 }
 
 impl ContactModelSpec {
+    /// The selection from the scene's names; the two caps' and the area's default when absent.
     pub fn from_names(
         normal: &str,
         cohesion: &str,
@@ -156,6 +163,20 @@ impl ContactModelSpec {
             cohesion: CohesionKind::from_name(cohesion)?,
             rolling: RollingKind::from_name(rolling)?,
             clip_attractive,
+            ..Default::default()
+        })
+    }
+
+    /// The same selection with the cap's normal force and the cohesive area named.
+    pub fn with_cohesion_reading(
+        self,
+        friction_normal_force: &str,
+        cohesion_area: &str,
+    ) -> Result<Self, String> {
+        Ok(ContactModelSpec {
+            friction_normal_force: FrictionNormalForce::from_name(friction_normal_force)?,
+            cohesion_area: CohesionArea::from_name(cohesion_area)?,
+            ..self
         })
     }
 }

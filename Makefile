@@ -9,7 +9,7 @@ CARGO  ?= cargo
 SUDO   := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 APT    := DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get
 
-.PHONY: all deps build test validate bench bench-dem scaling stability calibrate pareto clean help
+.PHONY: all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help
 
 all: build
 
@@ -23,6 +23,7 @@ help:
 	@echo "make bench-cfd                              steady air vs OpenFOAM simpleFoam on the same mesh (~25 min)"
 	@echo "make calibrate                              the Eq. (34) sweep of short coupled runs on the quick scene (~40 min)"
 	@echo "make pareto [PARETO_JOBS=2]                 speed-accuracy sweep on the quick roof -> validation/pareto (~40 min)"
+	@echo "make cohesion-study                         coarse-grained Case 1 under each cohesion reading -> validation/cohesion (~7 h)"
 
 # System packages: libhdf5 for the checkpoints, h5dump for inspecting them. Installed only if absent.
 deps:
@@ -182,6 +183,29 @@ $(PARETO_REPORT)/pareto.csv: $(PARETO_POINTS:%=$(PARETO_OUT)/%/profile/metrics.j
 	$(BIN)/snowdrift-pareto report --plan $(PARETO_PLAN) --sweep $(PARETO_OUT) \
 	  $(if $(wildcard $(PARETO_PLAN:.toml=.notes.md)),--notes $(PARETO_PLAN:.toml=.notes.md)) -o $(PARETO_REPORT)
 endif
+
+# The cohesion sensitivity study (issue 25): the coarse-grained Case 1 to 3.0 s under each reading
+# of the friction cap and the cohesive area, as points of the pareto sweep's resumable chains
+# (one at a time: each takes both cores), then the comparison -> validation/cohesion/. About 7 h
+# on this 2-core machine; interrupted, the same command resumes every point where it stopped, and
+# `make cohesion-report` compares whatever has finished so far.
+COHESION_PLAN ?= pipelines/cohesion/case1-cg2.toml
+COHESION_OUT  ?= out/cohesion
+COHESION_REPORT ?= validation/cohesion
+
+cohesion-study: build
+	-$(MAKE) --no-print-directory pareto PARETO_PLAN=$(COHESION_PLAN) PARETO_OUT=$(COHESION_OUT) \
+	  PARETO_REPORT=$(COHESION_REPORT) PARETO_JOBS=1
+	$(MAKE) --no-print-directory cohesion-report
+
+# Points still running are profiled as far as their snapshots go (profile-partial/).
+cohesion-report: build
+	@for d in $(COHESION_OUT)/*/; do \
+	  if [ ! -f $$d/run/done ] && ls $$d/run/snap-*.h5 >/dev/null 2>&1; then \
+	    $(BIN)/snowdrift-profile --scene $$d/scene.toml --input $$d/run -o $$d/profile-partial --quiet || exit $$?; \
+	  fi; done
+	$(BIN)/snowdrift-pareto compare --plan $(COHESION_PLAN) --sweep $(COHESION_OUT) \
+	  --title "Cohesion readings on the coarse-grained Case 1" -o $(COHESION_REPORT)
 
 bench: bench-dem
 

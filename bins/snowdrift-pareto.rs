@@ -1,9 +1,11 @@
 //! `make pareto`: the speed-accuracy sweep (issue 8). `sweep` writes the point scenes and
 //! points.mk from a plan; `time` runs one stage of a point and logs its wall and CPU time;
-//! `report` gathers the finished points into pareto.csv, pareto.md and the chart.
+//! `report` gathers the finished points into pareto.csv, pareto.md and the chart; `compare`
+//! sets a study's points side by side (issue 25's cohesion study).
 
 use clap::{Parser, Subcommand};
 use snowdrift::cli::{finish, StageError};
+use snowdrift::pareto::compare;
 use snowdrift::pareto::output::{collect, write_report};
 use snowdrift::pareto::timing::run_timed;
 use snowdrift::pareto::ParetoPlan;
@@ -53,6 +55,23 @@ enum Cmd {
         #[arg(long)]
         notes: Option<PathBuf>,
         #[arg(short, long, default_value = "validation/pareto")]
+        output: PathBuf,
+    },
+    /// Compare the points of a study: their final (or, while running, partial) depth profiles
+    /// on one chart and per point the stable time, bare length, end depth, peak, grains on
+    /// the roof and cost -> report.md, summary.csv, profiles.svg/png.
+    Compare {
+        #[arg(long)]
+        plan: PathBuf,
+        #[arg(long, default_value = "out/pareto")]
+        sweep: PathBuf,
+        /// The report's title.
+        #[arg(long, default_value = "Study")]
+        title: String,
+        /// Slab width the grains on the roof are counted for [m] (Case 1's 0.011 m).
+        #[arg(long, default_value_t = 0.011)]
+        count_span_m: f64,
+        #[arg(short, long)]
         output: PathBuf,
     },
 }
@@ -105,6 +124,28 @@ fn main() -> ExitCode {
                 message: e,
             }),
         },
+        Cmd::Compare {
+            plan,
+            sweep,
+            title,
+            count_span_m,
+            output,
+        } => ParetoPlan::load(&plan)
+            .map_err(StageError::bad_input)
+            .and_then(|p| {
+                let rows = compare::collect(&p, &sweep, count_span_m);
+                let files = compare::write(&p, &rows, &title, &output).map_err(|e| StageError {
+                    code: 1,
+                    message: e,
+                })?;
+                for r in &rows {
+                    println!("{:<18} {:<12} t = {:.2} s", r.id, r.status, r.t_end_s);
+                }
+                for f in files {
+                    println!("wrote {}", f.display());
+                }
+                Ok(())
+            }),
         Cmd::Report {
             plan,
             sweep,

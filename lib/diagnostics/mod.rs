@@ -1,5 +1,7 @@
-//! Run diagnostics: time series written to checkpoints and CSV, and stability monitors.
+//! Run diagnostics: time series written to checkpoints and CSV, stability monitors, and the
+//! cost log of the coupled stage.
 
+pub mod cost;
 mod series;
 
 pub use series::TimeSeries;

@@ -6,6 +6,7 @@
 
 pub mod accuracy;
 pub mod chart;
+pub mod compare;
 pub mod front;
 pub mod output;
 pub mod plan;

@@ -21,6 +21,7 @@ use crate::coupling::guard::DragGuard;
 use crate::coupling::inflow::{Inflow, InflowParams, InflowState, Inserted};
 use crate::coupling::{Coupler, CouplingConfig, FluidProps, ParticleState};
 use crate::dem::World;
+use crate::diagnostics::cost;
 use crate::diagnostics::TimeSeries;
 use crate::mesh::{self, Grid};
 use crate::report::Progress;
@@ -893,11 +894,7 @@ impl CoupledRun {
     }
 }
 
-/// The cost log of a run folder: one row per invocation of the coupled stage, appended, so that
-/// a run resumed across sessions and machines keeps the wall time of each stretch.
-pub const COST_LOG: &str = "cost.tsv";
-
-/// Append this invocation's stretch of simulated time and what it cost to `dir/cost.tsv`.
+/// Append this invocation's stretch of simulated time and what it cost to the run's cost log.
 fn log_cost(
     dir: &Path,
     t0_s: f64,
@@ -906,34 +903,20 @@ fn log_cost(
     t: &Timings,
     dem_steps: u64,
 ) -> Result<(), StageError> {
-    use std::io::Write;
-    let path = dir.join(COST_LOG);
-    let new = !path.exists();
-    let mut f = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&path)
-        .map_err(|e| StageError {
-            code: 1,
-            message: format!("{}: {e}", path.display()),
-        })?;
-    let mut text = String::new();
-    if new {
-        text.push_str(
-            "t_start_s\tt_end_s\twall_s\tdem_s\tair_s\tcoupling_s\tio_s\tdem_steps\tthreads\n",
-        );
-    }
-    text.push_str(&format!(
-        "{t0_s:.6}\t{t1_s:.6}\t{wall_s:.3}\t{:.3}\t{:.3}\t{:.3}\t{:.3}\t{dem_steps}\t{}\n",
-        t.dem_s,
-        t.air_s,
-        t.coupling_s,
-        t.io_s,
-        rayon::current_num_threads()
-    ));
-    f.write_all(text.as_bytes()).map_err(|e| StageError {
+    let row = cost::CostRow {
+        t_start_s: t0_s,
+        t_end_s: t1_s,
+        wall_s,
+        dem_s: t.dem_s,
+        air_s: t.air_s,
+        coupling_s: t.coupling_s,
+        io_s: t.io_s,
+        dem_steps,
+        threads: rayon::current_num_threads(),
+    };
+    cost::append(dir, &row).map_err(|e| StageError {
         code: 1,
-        message: format!("{}: {e}", path.display()),
+        message: format!("{}: {e}", dir.join(cost::COST_LOG).display()),
     })
 }
 

@@ -1,0 +1,323 @@
+//! A study's comparison (`snowdrift-pareto compare`): the final depth profiles of the points of
+//! a sweep on one chart, and per point the figures a drift is read by, so that readings of a
+//! model (the cohesion study of issue 25) are compared with the spread of two bed seeds beside
+//! them. Points still running are shown from their partial profile (`profile-partial/`) with
+//! the time they have reached.
+//!
+//! Per point:
+//! - the end time and the stable time (the profile stage's window-mean test, `stable.t_stable_s`);
+//! - the windward bare length: the leading bins from the windward edge with s/S_d below
+//!   [`BARE_S_OVER_SD`], in H;
+//! - the end's depth over the last `end_bins` bins against S_d (below 1: eroded below the
+//!   initial depth, the paper's Fig. 10 pit);
+//! - the peak's x/H and s/S_d;
+//! - the grains resting on the roof (the profile's count, parcels times l^3, scaled to the
+//!   criteria's slab);
+//! - the cost of the coupled run per simulated second (run/cost.tsv) and its DEM share;
+//! - the L2 and largest-bin difference of s/S_d from the reference point.
+
+use super::accuracy::Profile;
+use super::output::is_noise;
+use super::plan::ParetoPlan;
+use crate::report::line_chart::{write_line_chart, LegendCorner, LineChart, Series, SeriesKind};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// s/S_d below which a bin counts as swept bare.
+pub const BARE_S_OVER_SD: f64 = 0.1;
+
+/// What the comparison reads of one point.
+#[derive(Clone, Debug)]
+pub struct PointFigures {
+    pub id: String,
+    pub knob: String,
+    pub change: String,
+    /// "finished", or "running" (from the partial profile), or why there is nothing.
+    pub status: String,
+    pub profile: Option<Profile>,
+    pub t_end_s: f64,
+    pub t_stable_s: Option<f64>,
+    pub final_change: Option<f64>,
+    pub bare_length_h: f64,
+    pub end_s_over_sd: f64,
+    pub grains_on_roof: f64,
+    /// Coupled-run wall time per simulated second [s/s] and the DEM's share of it.
+    pub wall_per_sim_s: Option<f64>,
+    pub dem_share: Option<f64>,
+    /// (L2, largest bin) of s/S_d against the reference point.
+    pub diff_ref: Option<(f64, f64)>,
+}
+
+pub(crate) fn read_json(path: &Path) -> Result<serde_json::Value, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Leading bins below [`BARE_S_OVER_SD`], as a length in H (bins of equal width).
+pub fn bare_length_h(p: &Profile) -> f64 {
+    let n = p
+        .s_over_sd
+        .iter()
+        .take_while(|&&s| s < BARE_S_OVER_SD)
+        .count();
+    let w = match p.x_over_h.as_slice() {
+        [a, b, ..] => b - a,
+        [a] => 2.0 * a,
+        [] => 0.0,
+    };
+    n as f64 * w
+}
+
+/// (L2, largest bin difference) of `p` from `r` over their common bins.
+pub fn difference(p: &Profile, r: &Profile) -> Option<(f64, f64)> {
+    let l2 = p.against(r).ok()?.l2_s_over_sd;
+    let max = p
+        .x_over_h
+        .iter()
+        .zip(&p.s_over_sd)
+        .filter_map(|(x, s)| {
+            let j = r.x_over_h.iter().position(|c| (c - x).abs() < 1e-6)?;
+            Some((s - r.s_over_sd[j]).abs())
+        })
+        .fold(0.0, f64::max);
+    Some((l2, max))
+}
+
+/// Read every point of `plan` from `sweep`; `count_span_m` is the slab the roof count is given
+/// for (Case 1's 0.011 m).
+pub fn collect(plan: &ParetoPlan, sweep: &Path, count_span_m: f64) -> Vec<PointFigures> {
+    let mut rows: Vec<PointFigures> = plan
+        .points
+        .iter()
+        .map(|p| {
+            let dir = sweep.join(&p.id);
+            let change = p
+                .set
+                .iter()
+                .map(|(k, v)| format!("{k} = {v}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let mut f = PointFigures {
+                id: p.id.clone(),
+                knob: p.knob.clone(),
+                change,
+                status: "not started".into(),
+                profile: None,
+                t_end_s: f64::NAN,
+                t_stable_s: None,
+                final_change: None,
+                bare_length_h: f64::NAN,
+                end_s_over_sd: f64::NAN,
+                grains_on_roof: f64::NAN,
+                wall_per_sim_s: None,
+                dem_share: None,
+                diff_ref: None,
+            };
+            if dir.join("run").join("failed").exists() {
+                f.status = "failed (run/failed)".into();
+                return f;
+            }
+            let (pdir, status) = if dir.join("run").join("done").exists() {
+                (dir.join("profile"), "finished")
+            } else {
+                (dir.join("profile-partial"), "running")
+            };
+            let (Ok(m), Ok(prof)) = (read_json(&pdir.join("metrics.json")), Profile::read(&pdir))
+            else {
+                return f;
+            };
+            let num = |v: &serde_json::Value| v.as_f64();
+            f.status = status.into();
+            f.t_end_s = m["evolution_times_s"]
+                .as_array()
+                .and_then(|a| a.last())
+                .and_then(num)
+                .unwrap_or(f64::NAN);
+            f.t_stable_s = num(&m["stable"]["t_stable_s"]);
+            f.final_change = num(&m["stable"]["final_change"]);
+            f.end_s_over_sd =
+                m["end_s_m"].as_f64().unwrap_or(f64::NAN) / m["s_d_m"].as_f64().unwrap_or(f64::NAN);
+            f.bare_length_h = bare_length_h(&prof);
+            if let Ok(ls) = crate::scene::Scene::load(dir.join("scene.toml")) {
+                let l = ls.scene.dem.coarse_grain_factor;
+                f.grains_on_roof =
+                    m["n_resting"].as_f64().unwrap_or(f64::NAN) * l * l * l * count_span_m
+                        / ls.scene.geometry.span_m;
+            }
+            if status == "finished" {
+                let rows = crate::diagnostics::cost::read(&dir.join("run"));
+                if let Some((w, d)) = crate::diagnostics::cost::per_simulated_second(&rows) {
+                    f.wall_per_sim_s = Some(w);
+                    f.dem_share = Some(d);
+                }
+            }
+            f.profile = Some(prof);
+            f
+        })
+        .collect();
+    let reference = rows
+        .iter()
+        .find(|r| r.id == plan.spec.reference)
+        .and_then(|r| r.profile.clone());
+    if let Some(r) = reference {
+        for row in &mut rows {
+            row.diff_ref = row.profile.as_ref().and_then(|p| difference(p, &r));
+        }
+    }
+    rows
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |v| format!("{v:.digits$}"))
+}
+
+/// The markdown table and the reading aids.
+pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# {title}\n");
+    let _ = writeln!(
+        s,
+        "Sweep {} on `{}`; reference point `{}`. Written by `snowdrift-pareto compare`.\n",
+        plan.file.display(),
+        plan.spec.base_scene,
+        plan.spec.reference
+    );
+    let _ = writeln!(
+        s,
+        "| point | change | status | t end (s) | stable from (s) | change over the last 0.2 s | \
+         windward bare (H) | end s/S_d | peak s/S_d at x/H | grains on roof | wall s per sim s (DEM) | \
+         L2 / largest bin vs ref |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let peak = r.profile.as_ref().map_or("-".into(), |p| {
+            format!("{:.3} at {:.2}", p.peak_s_over_sd, p.peak_x_over_h)
+        });
+        let cost = match (r.wall_per_sim_s, r.dem_share) {
+            (Some(w), Some(d)) => format!("{w:.0} ({:.0} %)", 100.0 * d),
+            _ => "-".into(),
+        };
+        let diff = r
+            .diff_ref
+            .map_or("-".into(), |(l2, mx)| format!("{l2:.3} / {mx:.3}"));
+        let eroded = if r.end_s_over_sd < 1.0 {
+            " (eroded)"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.2} | {} | {} | {:.2} | {:.3}{eroded} | {peak} | {:.0} | {cost} | {diff} |",
+            r.id,
+            if r.change.is_empty() { "-" } else { &r.change },
+            r.status,
+            r.t_end_s,
+            opt(r.t_stable_s, 3),
+            opt(r.final_change, 3),
+            r.bare_length_h,
+            r.end_s_over_sd,
+            r.grains_on_roof,
+        );
+    }
+    let noise: Vec<&PointFigures> = rows.iter().filter(|r| is_noise(&r.knob)).collect();
+    for n in noise {
+        if let Some((l2, mx)) = n.diff_ref {
+            let _ = writeln!(
+                s,
+                "\nThe realisation scatter: `{}` (another bed seed) differs from the reference by L2 \
+                 {l2:.3} and {mx:.3} in its largest bin; a reading that differs by no more than that \
+                 is within the noise of one realisation.",
+                n.id
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nBare: leading bins with s/S_d < {BARE_S_OVER_SD}. End s/S_d: the last bins before the \
+         step (below 1: eroded below the initial depth). Grains on roof: resting parcels x l^3, \
+         scaled to the criteria's slab. Cost: run/cost.tsv of the coupled stage.\n\n\
+         ![final profiles](profiles.png)"
+    );
+    s
+}
+
+/// Write report.md, summary.csv and profiles.svg/png into `out`.
+pub fn write(
+    plan: &ParetoPlan,
+    rows: &[PointFigures],
+    title: &str,
+    out: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let md = out.join("report.md");
+    std::fs::write(&md, markdown(plan, rows, title))
+        .map_err(|e| format!("{}: {e}", md.display()))?;
+    let mut csv = String::from(
+        "point,status,t_end_s,t_stable_s,final_change,bare_length_h,end_s_over_sd,peak_s_over_sd,\
+         peak_x_over_h,grains_on_roof,wall_per_sim_s,dem_share,l2_vs_ref,max_bin_vs_ref\n",
+    );
+    for r in rows {
+        let (pk, px) = r.profile.as_ref().map_or((f64::NAN, f64::NAN), |p| {
+            (p.peak_s_over_sd, p.peak_x_over_h)
+        });
+        let o = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+        let _ = writeln!(
+            csv,
+            "{},{},{:.4},{},{},{:.4},{:.4},{:.4},{:.4},{:.0},{},{},{},{}",
+            r.id,
+            r.status,
+            r.t_end_s,
+            o(r.t_stable_s),
+            o(r.final_change),
+            r.bare_length_h,
+            r.end_s_over_sd,
+            pk,
+            px,
+            r.grains_on_roof,
+            o(r.wall_per_sim_s),
+            o(r.dem_share),
+            o(r.diff_ref.map(|d| d.0)),
+            o(r.diff_ref.map(|d| d.1)),
+        );
+    }
+    let c = out.join("summary.csv");
+    std::fs::write(&c, csv).map_err(|e| format!("{}: {e}", c.display()))?;
+    let mut chart = LineChart::new(
+        &format!("{title}: s/S_d at the end of each run"),
+        "x/H",
+        "s/S_d",
+    );
+    chart.legend = LegendCorner::UpperLeft;
+    for r in rows {
+        if let Some(p) = &r.profile {
+            let kind = if is_noise(&r.knob) {
+                SeriesKind::Dashed
+            } else {
+                SeriesKind::Line
+            };
+            let label = format!(
+                "{} (t = {:.2} s{})",
+                r.id,
+                r.t_end_s,
+                if r.status == "running" {
+                    ", running"
+                } else {
+                    ""
+                }
+            );
+            chart.series.push(Series::new(
+                &label,
+                p.x_over_h.clone(),
+                p.s_over_sd.clone(),
+                kind,
+            ));
+        }
+    }
+    let mut files = vec![md, c];
+    if !chart.series.is_empty() {
+        let w = write_line_chart(&chart, &out.join("profiles")).map_err(|e| e.to_string())?;
+        files.push(w.svg);
+        files.push(w.png);
+    }
+    Ok(files)
+}

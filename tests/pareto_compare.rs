@@ -1,0 +1,147 @@
+//! `snowdrift-pareto compare` on a hand-made sweep: the figures of issue 25's study table
+//! (bare length, end depth, grains on the roof, cost per simulated second, difference from the
+//! reference) against values computed by hand.
+
+use snowdrift::diagnostics::cost::{self, CostRow};
+use snowdrift::pareto::compare::{collect, write};
+use snowdrift::pareto::ParetoPlan;
+use std::path::Path;
+
+const PLAN: &str = r#"
+[sweep]
+base_scene = "pipelines/quick.toml"
+reference = "base"
+
+[[point]]
+id = "base"
+knob = "defaults"
+
+[[point]]
+id = "seed2"
+knob = "noise (bed seed)"
+set = { "particles.seed" = 2017 }
+
+[[point]]
+id = "other"
+knob = "friction cap"
+set = { "dem.friction_normal_force" = "contact" }
+"#;
+
+/// A finished (or, with `done = false`, a running) point whose profile is `s` on bins of 0.1 H.
+fn point(sweep: &Path, plan: &ParetoPlan, id: &str, s: &[f64], done: bool, n_resting: usize) {
+    let dir = sweep.join(id);
+    let prof = dir.join(if done { "profile" } else { "profile-partial" });
+    std::fs::create_dir_all(&prof).unwrap();
+    std::fs::create_dir_all(dir.join("run")).unwrap();
+    let i = plan.points.iter().position(|p| p.id == id).unwrap();
+    std::fs::write(dir.join("scene.toml"), &plan.scenes[i]).unwrap();
+    let mut csv = String::from("x_m,x_over_h,s_m,s_over_sd\n");
+    for (b, v) in s.iter().enumerate() {
+        csv.push_str(&format!(
+            "{},{},{},{}\n",
+            0.0,
+            0.05 + 0.1 * b as f64,
+            0.02 * v,
+            v
+        ));
+    }
+    std::fs::write(prof.join("profile.csv"), csv).unwrap();
+    let (ib, pk) = s
+        .iter()
+        .enumerate()
+        .fold((0, f64::MIN), |a, (b, &v)| if v > a.1 { (b, v) } else { a });
+    let m = serde_json::json!({
+        "peak_x_over_h": 0.05 + 0.1 * ib as f64, "peak_s_over_sd": pk,
+        "evolution_times_s": [0.5, 1.0], "stable": {"t_stable_s": 0.8, "final_change": 0.03},
+        "end_s_m": 0.02 * 0.5 * (s[s.len() - 1] + s[s.len() - 2]), "s_d_m": 0.02, "n_resting": n_resting,
+    });
+    std::fs::write(prof.join("metrics.json"), m.to_string()).unwrap();
+    if done {
+        std::fs::write(dir.join("run/done"), "").unwrap();
+        for (t0, t1, wall, dem) in [(0.0, 0.5, 100.0, 90.0), (0.5, 1.0, 140.0, 130.0)] {
+            let row = CostRow {
+                t_start_s: t0,
+                t_end_s: t1,
+                wall_s: wall,
+                dem_s: dem,
+                air_s: 5.0,
+                coupling_s: 3.0,
+                io_s: 1.0,
+                dem_steps: 10,
+                threads: 2,
+            };
+            cost::append(&dir.join("run"), &row).unwrap();
+        }
+    }
+}
+
+#[test]
+fn study_figures_against_hand_values() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::env::set_current_dir(root).unwrap();
+    let tmp = std::env::temp_dir().join(format!("snowdrift-compare-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp).unwrap();
+    let pf = tmp.join("plan.toml");
+    std::fs::write(&pf, PLAN).unwrap();
+    let plan = ParetoPlan::load(&pf).unwrap();
+    let sweep = tmp.join("sweep");
+    point(
+        &sweep,
+        &plan,
+        "base",
+        &[0.0, 0.05, 0.5, 1.2, 1.4, 0.9],
+        true,
+        1000,
+    );
+    point(
+        &sweep,
+        &plan,
+        "seed2",
+        &[0.0, 0.0, 0.4, 1.2, 1.5, 1.1],
+        true,
+        1010,
+    );
+    point(
+        &sweep,
+        &plan,
+        "other",
+        &[0.0, 0.0, 0.0, 1.0, 1.6, 1.3],
+        false,
+        990,
+    );
+    let rows = collect(&plan, &sweep, 0.011);
+    let (b, s2, o) = (&rows[0], &rows[1], &rows[2]);
+    assert_eq!(
+        (b.status.as_str(), o.status.as_str()),
+        ("finished", "running")
+    );
+    // Bare: 2, 2 and 3 leading bins below 0.1 of 0.1 H each.
+    assert!((b.bare_length_h - 0.2).abs() < 1e-12 && (o.bare_length_h - 0.3).abs() < 1e-12);
+    // End: the last two bins' mean: (1.4 + 0.9)/2 = 1.15.
+    assert!((b.end_s_over_sd - 1.15).abs() < 1e-12);
+    // quick.toml: l = 1, span 0.011 m: grains = resting parcels.
+    assert!(
+        (b.grains_on_roof - 1000.0).abs() < 1e-9,
+        "{}",
+        b.grains_on_roof
+    );
+    // Cost: 240 s over 1.0 s, DEM 220/240; none for a running point.
+    let (w, d) = (b.wall_per_sim_s.unwrap(), b.dem_share.unwrap());
+    assert!((w - 240.0).abs() < 1e-9 && (d - 220.0 / 240.0).abs() < 1e-12);
+    assert!(o.wall_per_sim_s.is_none());
+    // Differences: seed2 - base = (0, -0.05, -0.1, 0, 0.1, 0.2): L2 sqrt(0.0625/6), largest 0.2.
+    let (l2, mx) = s2.diff_ref.unwrap();
+    assert!((l2 - (0.0625f64 / 6.0).sqrt()).abs() < 1e-12 && (mx - 0.2).abs() < 1e-12);
+    assert_eq!(b.diff_ref.unwrap(), (0.0, 0.0));
+    let files = write(&plan, &rows, "Test study", &tmp.join("out")).unwrap();
+    assert_eq!(files.len(), 4);
+    let md = std::fs::read_to_string(tmp.join("out/report.md")).unwrap();
+    assert!(
+        md.contains("| other |") && md.contains("running") && md.contains("realisation scatter"),
+        "{md}"
+    );
+    assert!(md.contains("240 (92 %)"), "{md}");
+    let csv = std::fs::read_to_string(tmp.join("out/summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4);
+}

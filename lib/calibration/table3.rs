@@ -2,9 +2,16 @@
 //! and where they do not agree with each other or with Eqs. (25)-(30).
 //!
 //! Inputs: data/reference/zhao2016_cases.csv (Tables 3 and 4 as printed), the slab geometry of
-//! DESIGN §3 (L = 2.7 m, W = 11 mm; the paper does not state W) and the simulated times of
+//! DESIGN §3 (L = 2.7 m, W = 11 mm) and the simulated times of
 //! cases 3 and 4 from the caption of Fig. 11 ("Case 3 (t=19.8s)", "Case 4 (t=100s)"; cases 1
 //! and 2 use their stable time t0).
+//!
+//! The slab width. Sect. 4.2 gives the CFD model's width as 0.1 m ("dividing in 2 layers" of
+//! 0.05 m). The DEM slab cannot be that wide: Table 3's n0 = 126,920 grains of 3 mm over
+//! 2.7 m x 0.1 m at h0 = 0.1 m would fill a solid fraction of 0.066, where settled spheres
+//! pack at 0.55-0.64. W = 11 mm is what makes the printed counts a packed bed (solid fraction
+//! 0.6046, the same for all three initial beds of Tables 3 and 4), so the DEM slab is taken
+//! as 11 mm and the CFD's 0.1 m as the air's own (2-D) depth.
 
 use super::equations::{inequality_30, particle_volume_mean, Inequality30};
 use super::CalibrationError;

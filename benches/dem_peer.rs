@@ -172,6 +172,9 @@ fn build(prm: &Value, bed: &Bed, cohesion: bool) -> World {
         )
         .unwrap(),
         blowup,
+        // The point-implicit damping of the stages' default; DEM_IMPLICIT_DAMPING=0 measures
+        // the explicit dashpots at the same step.
+        implicit_damping: std::env::var("DEM_IMPLICIT_DAMPING").map_or(true, |v| v != "0"),
     };
     let mut w = World::new(cfg, mats, walls, DemRng::new(1, 0)).unwrap();
     for i in 0..bed.id.len() {

@@ -25,6 +25,10 @@ fn stability() {
         true,
         0.02,
     );
+    let p = StabilityParams {
+        implicit_damping: std::env::var("DEM_IMPLICIT_DAMPING").is_ok_and(|v| v == "1"),
+        ..p
+    };
     let a = analyse(&StabilityParams {
         mode_factor: 1.0,
         ..p.clone()
@@ -49,6 +53,7 @@ fn stability() {
         let mut w = boxed_bed(400, 0.03, 0.011, f, ContactModelSpec::default(), 3).unwrap();
         w.config.blowup.ke_window_steps = 0;
         w.config.blowup.max_overlap_ratio = 0.5;
+        w.config.implicit_damping = std::env::var("DEM_IMPLICIT_DAMPING").is_ok_and(|v| v == "1");
         let t_end: f64 = std::env::var("DEM_T_END")
             .ok()
             .and_then(|s| s.parse().ok())

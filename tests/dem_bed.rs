@@ -413,12 +413,11 @@ fn spread_particles_use_sparse_cells_and_find_every_contact() {
     assert!(fx.iter().all(|&f| (f / f0 - 1.0).abs() < 1e-6));
 }
 
-#[test]
-fn cohesive_bed_boils_above_the_stable_step() {
-    // 0.3 T_R (the paper's lower bound of 30-70 % of T_R), 2.8 times our critical step: the bed
-    // keeps a numerically driven agitation and does not meet the settling criterion of
-    // `cohesive_bed_settles_at_the_stable_step` within 0.4 s.
+/// 0.3 T_R (the paper's lower bound of 30-70 % of T_R) against the settling criterion of
+/// `cohesive_bed_settles_at_the_stable_step` within 0.4 s: returns (converged, rms speed).
+fn settle_at_0_3(implicit: bool) -> (bool, f64) {
     let mut w = boxed_bed(400, 0.03, 0.011, 0.3, ContactModelSpec::default(), 3).unwrap();
+    w.config.implicit_damping = implicit;
     let m = w.particles.mass[0];
     let crit = SettleCriteria {
         ke_per_particle_j: 0.5 * m * 1e-6,
@@ -429,11 +428,25 @@ fn cohesive_bed_boils_above_the_stable_step() {
     let rep = settle(&mut w, &crit, |_, _, _| {}).unwrap();
     let b = bed_diagnostics(&w, 0.0, 0.03, 0.0);
     println!(
-        "at 0.3 T_R after {:.3} s: converged {}, rms speed {:.3e} m/s, KE per grain {:.3e} J",
-        w.time_s, rep.converged, b.rms_speed_m_s, rep.ke_per_particle_j
+        "at 0.3 T_R ({} dashpots) after {:.3} s: converged {}, rms speed {:.3e} m/s, KE per grain {:.3e} J",
+        if implicit { "implicit" } else { "explicit" },
+        w.time_s,
+        rep.converged,
+        b.rms_speed_m_s,
+        rep.ke_per_particle_j
     );
-    assert!(!rep.converged);
-    assert!(b.rms_speed_m_s > 2e-3);
+    (rep.converged, b.rms_speed_m_s)
+}
+
+#[test]
+fn cohesive_bed_boils_above_the_explicit_stable_step() {
+    // 2.6 times the explicit dashpots' critical step: a numerically driven agitation that never
+    // settles; the implicit dashpots (the stages' default) settle the same bed at the same step.
+    let (converged, rms) = settle_at_0_3(false);
+    assert!(!converged);
+    assert!(rms > 2e-3);
+    let (converged, rms) = settle_at_0_3(true);
+    assert!(converged && rms < 1e-3, "{rms}");
 }
 
 #[test]

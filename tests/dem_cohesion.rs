@@ -243,6 +243,7 @@ fn wall_rest_and_pull_off_with_edem_original_area() {
             max_overlap_ratio: 0.5,
             ..Default::default()
         },
+        implicit_damping: false,
     };
     let floor = Wall {
         shape: WallShape::PlaneZ { z_m: 0.0 },
@@ -455,6 +456,7 @@ fn overlap_detector_sits_above_the_scenes_own_resting_overlap() {
                 max_overlap_ratio: max_ratio,
                 ..Default::default()
             },
+            implicit_damping: false,
         };
         let mut w = World::new(cfg, MaterialTable::zhao2016(), vec![], DemRng::new(1, 0)).unwrap();
         w.add_particle([0.0, 0.005, 0.0], R, 0).unwrap();

@@ -73,6 +73,7 @@ fn world(mats: MaterialTable, spec: ContactModelSpec, g: f64, dt: f64, ground: b
         skin_horizon_steps: 0,
         contact: spec,
         blowup: BlowupLimits::default(),
+        implicit_damping: true,
     };
     let walls = if ground {
         vec![Wall {

@@ -74,6 +74,7 @@ fn grain_rests_on_the_higher_roof_with_the_weight_overlap() {
             ..Default::default()
         },
         blowup: BlowupLimits::default(),
+        implicit_damping: false,
     };
     let mut w = World::new(cfg, mats.clone(), walls, DemRng::new(1, 0)).unwrap();
     let r = 1.5e-3;

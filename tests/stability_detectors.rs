@@ -63,6 +63,7 @@ fn free_grains(n_sub: u32, cfd_steps: u64, guard: bool) -> (Vec<f64>, f64, Optio
         skin_horizon_steps: 0,
         contact: ContactModelSpec::default(),
         blowup: BlowupLimits::default(),
+        implicit_damping: false,
     };
     let mut world = World::new(cfg, MaterialTable::zhao2016(), vec![], DemRng::new(1, 0)).unwrap();
     for j in 0..8 {

@@ -153,10 +153,10 @@ fn resume_equals_uninterrupted_and_threads_do_not_matter() {
 fn step_above_the_stability_limit_is_refused() {
     let case = Case::new("refuse");
     let bed = case.dir.join("bed.h5");
-    let (c, o) = case.settle(&bed, &["--dt-fraction", "0.3", "--quiet"]);
+    let (c, o) = case.settle(&bed, &["--dt-fraction", "0.8", "--quiet"]);
     assert_eq!(c, 2, "{o}");
     assert!(
-        o.contains("dt_fraction 0.3")
+        o.contains("dt_fraction 0.8")
             && o.contains("critical fraction")
             && o.contains("--allow-unstable"),
         "{o}"
@@ -168,10 +168,7 @@ fn step_above_the_stability_limit_is_refused() {
 fn blow_up_is_detected_and_named() {
     let case = Case::new("blowup");
     let bed = case.dir.join("bed.h5");
-    let (c, o) = case.settle(
-        &bed,
-        &["--dt-fraction", "1.5", "--allow-unstable", "--quiet"],
-    );
+    let (c, o) = case.settle(&bed, &["--dt-fraction", "6", "--allow-unstable", "--quiet"]);
     assert_eq!(c, 3, "numerical failure exits 3: {o}");
     assert!(o.contains("step"), "names the step: {o}");
     assert!(

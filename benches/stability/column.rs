@@ -115,6 +115,7 @@ fn dem_config(dt_s: f64, d: &DiameterDistribution) -> DemConfig {
             ..Default::default()
         },
         blowup: BlowupLimits::default(),
+        implicit_damping: false,
     }
 }
 

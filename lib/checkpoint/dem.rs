@@ -4,6 +4,7 @@
 use super::io::*;
 use super::{CheckpointError, CheckpointReader, CheckpointWriter, Result};
 use crate::dem::blowup::KeMonitor;
+use crate::dem::implicit::DampingBlock;
 use crate::dem::{DemState, PairContacts, Particles, RngState, WallContacts};
 
 pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
@@ -37,6 +38,18 @@ pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
             "external_force",
             &p.f_ext,
             "N (drag, pressure gradient, buoyancy)",
+        )?;
+        let flat: Vec<f64> = p
+            .damping
+            .iter()
+            .flat_map(|d| d.normal.into_iter().chain(d.tangential).chain(d.cross))
+            .collect();
+        write_f64(
+            &g,
+            "damping_block",
+            &flat,
+            "kg/s, 15 per particle: sum c_n n n^T and sum c_t (I - n n^T) packed (xx yy zz xy xz yz), \
+             sum c_t n (the point-implicit damping of the next half kick, dem::implicit)",
         )?;
 
         let c = w.root().create_group("contacts")?;
@@ -115,7 +128,30 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
             force: read_v3(&g, "force")?,
             torque: read_v3(&g, "torque")?,
             f_ext: read_v3(&g, "external_force")?,
+            damping: Vec::new(),
             next_id: read_attr_u64(&g, "next_id")?,
+        };
+        // Files written before the point-implicit damping hold none: the first half kick then
+        // sees no dashpots (the explicit scheme's kick).
+        let mut particles = particles;
+        particles.damping = match read_f64(&g, "damping_block") {
+            Ok(f) if f.len() == 15 * particles.id.len() => f
+                .chunks_exact(15)
+                .map(|c| DampingBlock {
+                    normal: c[0..6].try_into().expect("6"),
+                    tangential: c[6..12].try_into().expect("6"),
+                    cross: c[12..15].try_into().expect("3"),
+                })
+                .collect(),
+            Ok(f) => {
+                return Err(format!(
+                    "particles/damping_block has {} values, 15 per particle expected",
+                    f.len()
+                )
+                .as_str()
+                .into())
+            }
+            Err(_) => vec![DampingBlock::default(); particles.id.len()],
         };
         let seed_v = read_u8(&d, "seed")?;
         let seed: [u8; 32] = seed_v

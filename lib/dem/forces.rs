@@ -10,6 +10,7 @@
 use rayon::prelude::*;
 
 use super::contact::{ContactInput, ContactLaw};
+use super::implicit::DampingBlock;
 use super::material::{effective, MaterialTable};
 use super::neighbours::{NeighbourList, Reaction, SyncPtr, WallHistory};
 use super::particles::Particles;
@@ -40,11 +41,13 @@ fn peak_max(a: OverlapPeak, b: OverlapPeak) -> OverlapPeak {
 }
 
 /// The closing half kick of velocity Verlet, fused into the gather so that the particle arrays
-/// are streamed once per step: gravity `g` [m/s^2] and half step `h` [s].
+/// are streamed once per step: gravity `g` [m/s^2], half step `h` [s] and `dt_implicit`, the
+/// full step under the point-implicit damping, 0 under the explicit scheme (see [`half_kick`]).
 #[derive(Clone, Copy, Debug)]
 pub struct FusedKick {
     pub h: f64,
     pub g: V3,
+    pub dt_implicit: f64,
 }
 
 /// Unchecked read of `s[i]`.
@@ -90,6 +93,7 @@ struct GatherChunk<'c> {
     base: usize,
     force: &'c mut [V3],
     torque: &'c mut [V3],
+    damping: &'c mut [DampingBlock],
     vel: &'c mut [V3],
     omega: &'c mut [V3],
     ke: &'c mut [f64],
@@ -106,6 +110,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
             base: usize,
             fc: &mut [V3],
             tc: &mut [V3],
+            dc: &mut [DampingBlock],
             vel: &[V3],
             omega: &[V3],
             own: &[u32],
@@ -121,6 +126,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         base: usize,
         fc: &mut [V3],
         tc: &mut [V3],
+        dc: &mut [DampingBlock],
         vel: &[V3],
         omega: &[V3],
         own: &[u32],
@@ -136,12 +142,18 @@ impl<L: ContactLaw> Kernel<'_, L> {
         );
         let dt = self.dt;
         let mut peak = OverlapPeak::default();
-        for (l, (fo, to)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
+        for (l, ((fo, to), dmp)) in fc
+            .iter_mut()
+            .zip(tc.iter_mut())
+            .zip(dc.iter_mut())
+            .enumerate()
+        {
             let i = base + l;
             let (xi, ri, vi, wi) = (pos[i], radius[i], vel[i], omega[i]);
             let (mi, iii, mati) = (mass[i], inv_inertia[i], material[i] as usize);
             let mut fs: V3 = [0.0; 3];
             let mut ts: V3 = [0.0; 3];
+            let mut ds = DampingBlock::default();
             for k in own[i] as usize..own[i + 1] as usize {
                 // SAFETY: k < np (own_start is a prefix sum ending at np); j < n (see `at`).
                 // Pair slots k of particle i's range are written only here, by the one task
@@ -191,9 +203,12 @@ impl<L: ContactLaw> Kernel<'_, L> {
                     *t = true;
                     fs = add(fs, o.force_i);
                     ts = add(ts, o.torque_i);
+                    ds.add(nrm, o.damping[0], o.damping[1]);
                     *slots.reaction.get().add(k) = Reaction {
                         force: [-o.force_i[0], -o.force_i[1], -o.force_i[2]],
                         torque: o.torque_j,
+                        normal: nrm,
+                        damping: o.damping,
                     };
                     // The exact ratio (a division) only where it may beat the current peak;
                     // the margin covers the rounding of the product, so the exact maximum
@@ -214,6 +229,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
             }
             *fo = fs;
             *to = ts;
+            *dmp = ds;
         }
         peak
     }
@@ -254,7 +270,11 @@ impl<L: ContactLaw> Kernel<'_, L> {
             &self.inv_inertia[base..base + m],
             &self.f_ext[base..base + m],
         );
-        let (force, torque) = (&mut ch.force[..m], &mut ch.torque[..m]);
+        let (force, torque, damping) = (
+            &mut ch.force[..m],
+            &mut ch.torque[..m],
+            &mut ch.damping[..m],
+        );
         let (vel, omega, ke) = (&mut ch.vel[..m], &mut ch.omega[..m], &mut ch.ke[..m]);
         let mut peak = OverlapPeak::default();
         let mut sum = KickSummary::default();
@@ -262,6 +282,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
             let i = base + l;
             let mut fb: V3 = [0.0; 3];
             let mut tb: V3 = [0.0; 3];
+            let mut ds = damping[l];
             // Without a branch on `touching`: a pair not in contact holds a zero reaction
             // (zeroed at the rebuild and when a contact ends), and adding +0.0 to a sum that
             // starts at +0.0 leaves its bits unchanged.
@@ -271,6 +292,11 @@ impl<L: ContactLaw> Kernel<'_, L> {
                     let r = at(reaction, k as usize);
                     fb = add(fb, r.force);
                     tb = add(tb, r.torque);
+                    ds.add(
+                        [-r.normal[0], -r.normal[1], -r.normal[2]],
+                        r.damping[0],
+                        r.damping[1],
+                    );
                 }
             }
             let mut fs = add(force[l], fb);
@@ -284,18 +310,32 @@ impl<L: ContactLaw> Kernel<'_, L> {
                 while bits != 0 {
                     let q = bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    self.wall(i, q, v, w, whh, wht, &mut fs, &mut ts, &mut peak);
+                    self.wall(i, q, v, w, whh, wht, (&mut fs, &mut ts, &mut ds), &mut peak);
                 }
                 for q in 64..self.walls.len() {
-                    self.wall(i, q, v, w, whh, wht, &mut fs, &mut ts, &mut peak);
+                    self.wall(i, q, v, w, whh, wht, (&mut fs, &mut ts, &mut ds), &mut peak);
                 }
             }
             force[l] = fs;
             torque[l] = ts;
+            damping[l] = ds;
             if let Some(k) = kick {
                 let (v, w) = (&mut vel[l], &mut omega[l]);
                 let (mi, ii) = (mass[l], inv_inertia[l]);
-                half_kick(mi, ii, fs, f_ext[l], ts, k.g, k.h, v, w);
+                half_kick(
+                    mi,
+                    ii,
+                    self.radius[i],
+                    &ds,
+                    k.dt_implicit,
+                    fs,
+                    f_ext[l],
+                    ts,
+                    k.g,
+                    k.h,
+                    v,
+                    w,
+                );
                 let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
                 let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
                 ke[l] = 0.5 * (mi * v2 + w2 / ii);
@@ -323,8 +363,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         w: V3,
         whh: &mut [V3],
         wht: &mut [bool],
-        fs: &mut V3,
-        ts: &mut V3,
+        (fs, ts, ds): (&mut V3, &mut V3, &mut DampingBlock),
         peak: &mut OverlapPeak,
     ) {
         let wall = &self.walls[q];
@@ -357,6 +396,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         wht[q] = true;
         *fs = add(*fs, o.force_i);
         *ts = add(*ts, o.torque_i);
+        ds.add(nrm, o.damping[0], o.damping[1]);
         *peak = peak_max(
             *peak,
             OverlapPeak {
@@ -415,6 +455,7 @@ pub fn compute_forces<L: ContactLaw>(
         force,
         torque,
         f_ext,
+        damping,
         ..
     } = parts;
     let kern = Kernel {
@@ -445,9 +486,10 @@ pub fn compute_forces<L: ContactLaw>(
         force
             .par_chunks_mut(CHUNK)
             .zip(torque.par_chunks_mut(CHUNK))
+            .zip(damping.par_chunks_mut(CHUNK))
             .enumerate()
-            .map(move |(c, (fc, tc))| {
-                kern.owner_chunk(c * CHUNK, fc, tc, vel, omega, own, pb, slots)
+            .map(move |(c, ((fc, tc), dc))| {
+                kern.owner_chunk(c * CHUNK, fc, tc, dc, vel, omega, own, pb, slots)
             })
             .reduce(OverlapPeak::default, peak_max)
     };
@@ -459,17 +501,19 @@ pub fn compute_forces<L: ContactLaw>(
     let (peak_walls, summary) = force
         .par_chunks_mut(CHUNK)
         .zip(torque.par_chunks_mut(CHUNK))
+        .zip(damping.par_chunks_mut(CHUNK))
         .zip(vel.par_chunks_mut(CHUNK))
         .zip(omega.par_chunks_mut(CHUNK))
         .zip(ke.par_chunks_mut(CHUNK))
         .zip(wh.hist.par_chunks_mut(CHUNK * nw))
         .zip(wh.touching.par_chunks_mut(CHUNK * nw))
         .enumerate()
-        .map(|(c, ((((((fc, tc), vc), oc), kc), hc), htc))| {
+        .map(|(c, (((((((fc, tc), dc), vc), oc), kc), hc), htc))| {
             let ch = GatherChunk {
                 base: c * CHUNK,
                 force: fc,
                 torque: tc,
+                damping: dc,
                 vel: vc,
                 omega: oc,
                 ke: kc,
@@ -523,13 +567,42 @@ impl KickSummary {
     }
 }
 
-/// The opening half kick v += h a, w += h T/I with a = (F + F_ext)/m + g, Eq. (9)-(10).
+/// A half kick v += h a, w += h T/I with a = (F + F_ext)/m + g, Eq. (9)-(10); under the
+/// point-implicit damping (`dt_implicit` = the full step > 0) the particle's own velocity and
+/// spin in its dashpots are taken at the end of the step (`dem::implicit`), explicit otherwise
+/// (`dt_implicit` = 0).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub fn half_kick(m: f64, ii: f64, f: V3, fe: V3, t: V3, g: V3, h: f64, v: &mut V3, w: &mut V3) {
-    let im = 1.0 / m;
-    for c in 0..3 {
-        v[c] += h * ((f[c] + fe[c]) * im + g[c]);
-        w[c] += h * t[c] * ii;
+pub fn half_kick(
+    m: f64,
+    ii: f64,
+    r: f64,
+    damping: &DampingBlock,
+    dt_implicit: f64,
+    f: V3,
+    fe: V3,
+    t: V3,
+    g: V3,
+    h: f64,
+    v: &mut V3,
+    w: &mut V3,
+) {
+    if dt_implicit == 0.0 {
+        let im = 1.0 / m;
+        for c in 0..3 {
+            v[c] += h * ((f[c] + fe[c]) * im + g[c]);
+            w[c] += h * t[c] * ii;
+        }
+    } else {
+        let ft = [
+            f[0] + fe[0] + m * g[0],
+            f[1] + fe[1] + m * g[1],
+            f[2] + fe[2] + m * g[2],
+        ];
+        let (dv, dw) = damping.kick(m, ii, r, dt_implicit, h, ft, t);
+        for c in 0..3 {
+            v[c] += dv[c];
+            w[c] += dw[c];
+        }
     }
 }

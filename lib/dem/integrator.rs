@@ -6,6 +6,12 @@
 //! v(t+dt) = v(t+dt/2) + dt/2 a(t+dt). Rotation the same with torque / I (spheres).
 //! a = (F_contact + F_ext)/m + g, Eq. (9); dw/dt = T/I, Eq. (10).
 //! The external force (drag etc.) is set by the coupling between steps and used in both kicks.
+//!
+//! Damping (`DemConfig::implicit_damping`): explicit, as LIGGGHTS, the dashpots see the
+//! half-step velocities; or point-implicit, each particle's own velocity in its dashpots taken
+//! at the end of the step ([`super::forces::half_kick`]), which removes the damping from the
+//! stability limit (`super::stability`): the e = 0.01 dashpots, not the contact stiffness, set
+//! the explicit step.
 
 use std::time::Instant;
 
@@ -17,6 +23,7 @@ use super::contact::{
     NoRolling, RollingKind,
 };
 use super::forces::{compute_forces, half_kick, FusedKick, KickSummary, OverlapPeak};
+use super::implicit::DampingBlock;
 use super::material::MaterialTable;
 use super::neighbours::{NeighbourList, WallHistory};
 use super::particles::Particles;
@@ -39,6 +46,7 @@ struct KickParams {
     h: f64,
     g: V3,
     dom: Domain,
+    dt_implicit: f64,
 }
 
 impl KickParams {
@@ -56,6 +64,8 @@ impl KickParams {
             force: &[V3],
             torque: &[V3],
             f_ext: &[V3],
+            damping: &[DampingBlock],
+            radius: &[f64],
             ref_pos: &[V3],
             disp_weight: &[f64],
         ) -> KickSummary;
@@ -73,10 +83,13 @@ impl KickParams {
         force: &[V3],
         torque: &[V3],
         f_ext: &[V3],
+        damping: &[DampingBlock],
+        radius: &[f64],
         ref_pos: &[V3],
         disp_weight: &[f64],
     ) -> KickSummary {
         let n = x.len();
+        let (damping, radius) = (&damping[..n], &radius[..n]);
         // Equal lengths let the compiler drop the bounds checks below.
         let (v, w, mass, inv_inertia) = (&mut v[..n], &mut w[..n], &mass[..n], &inv_inertia[..n]);
         let (force, torque, f_ext) = (&force[..n], &torque[..n], &f_ext[..n]);
@@ -86,6 +99,9 @@ impl KickParams {
             half_kick(
                 mass[i],
                 inv_inertia[i],
+                radius[i],
+                &damping[i],
+                self.dt_implicit,
                 force[i],
                 f_ext[i],
                 torque[i],
@@ -132,6 +148,8 @@ pub struct DemConfig {
     pub skin_horizon_steps: u32,
     pub contact: ContactModelSpec,
     pub blowup: BlowupLimits,
+    /// Point-implicit damping (module doc); false: the dashpots explicit, as LIGGGHTS.
+    pub implicit_damping: bool,
 }
 
 /// Diagnostics of the last step.
@@ -336,6 +354,7 @@ impl World {
     fn eval_forces(&mut self, kick: bool) -> (OverlapPeak, KickSummary) {
         let spec = self.config.contact;
         let dt = self.config.dt_s;
+        let dt_implicit = self.dt_implicit();
         let g = self.config.gravity_m_s2;
         self.ke_buf.resize(self.particles.len(), 0.0);
         macro_rules! run {
@@ -356,7 +375,11 @@ impl World {
                     &self.config.domain,
                     dt,
                     if kick {
-                        Some(FusedKick { h: 0.5 * dt, g })
+                        Some(FusedKick {
+                            h: 0.5 * dt,
+                            g,
+                            dt_implicit,
+                        })
                     } else {
                         None
                     },
@@ -379,7 +402,17 @@ impl World {
     /// The opening half kick and the drift, fused with the monitors so that the particle arrays
     /// are streamed once: the largest displacement since the last rebuild and whether any
     /// particle left the domain. (The closing half kick is fused into the force gather.)
+    /// The full step under the point-implicit damping, 0 under the explicit scheme.
+    fn dt_implicit(&self) -> f64 {
+        if self.config.implicit_damping {
+            self.config.dt_s
+        } else {
+            0.0
+        }
+    }
+
     fn kick_drift(&mut self) -> KickSummary {
+        let dt_implicit = self.dt_implicit();
         let dt = self.config.dt_s;
         let h = 0.5 * dt;
         let g = self.config.gravity_m_s2;
@@ -397,10 +430,19 @@ impl World {
             force,
             torque,
             f_ext,
+            damping,
+            radius,
             ..
         } = &mut self.particles;
-        let (mass, inv_inertia, force, torque, f_ext) =
-            (&*mass, &*inv_inertia, &*force, &*torque, &*f_ext);
+        let (mass, inv_inertia, force, torque, f_ext, damping, radius) = (
+            &*mass,
+            &*inv_inertia,
+            &*force,
+            &*torque,
+            &*f_ext,
+            &*damping,
+            &*radius,
+        );
         const CHUNK: usize = 2048;
         pos.par_chunks_mut(CHUNK)
             .zip(vel.par_chunks_mut(CHUNK))
@@ -415,7 +457,13 @@ impl World {
                 } else {
                     &[][..]
                 };
-                let k = KickParams { dt, h, g, dom };
+                let k = KickParams {
+                    dt,
+                    h,
+                    g,
+                    dom,
+                    dt_implicit,
+                };
                 k.kick_drift_chunk(
                     xc,
                     vc,
@@ -425,6 +473,8 @@ impl World {
                     &force[b..e],
                     &torque[b..e],
                     &f_ext[b..e],
+                    &damping[b..e],
+                    &radius[b..e],
                     r,
                     wt,
                 )

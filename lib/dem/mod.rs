@@ -21,6 +21,7 @@
 //!     skin_horizon_steps: 32,
 //!     contact: ContactModelSpec::from_names("hertz_mindlin", "linear_area", "cdt", false).unwrap(),
 //!     blowup: BlowupLimits::default(),
+//!     implicit_damping: true,
 //! };
 //! let walls = walls::stepped_roof(8.0, 10.7, 12.5, 0.9, 1.8, 1);
 //! let mut world = World::new(cfg, mats, walls, DemRng::new(2016, 0)).unwrap();
@@ -50,6 +51,7 @@ pub mod blowup;
 pub mod coarse_grain;
 pub mod contact;
 pub mod forces;
+pub mod implicit;
 pub mod integrator;
 pub mod material;
 pub mod neighbours;

@@ -158,11 +158,14 @@ pub struct NeighbourList {
     scratch_wt: Vec<bool>,
 }
 
-/// Force and torque on the pair's b side [N, N m].
+/// Force and torque on the pair's b side [N, N m], and for its point-implicit damping the
+/// pair's normal (from b to a) and dashpots [normal, tangential] [kg/s] (`dem::implicit`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Reaction {
     pub force: V3,
     pub torque: V3,
+    pub normal: V3,
+    pub damping: [f64; 2],
 }
 
 /// Grid geometry of one rebuild.

@@ -4,6 +4,7 @@
 
 use rand_distr::{Distribution, Normal};
 
+use super::implicit::DampingBlock;
 use super::rng::DemRng;
 use super::vec3::V3;
 
@@ -33,6 +34,9 @@ pub struct Particles {
     /// External force [N] (drag, pressure gradient, buoyancy), written by the coupling between
     /// steps and held constant over a step.
     pub f_ext: Vec<V3>,
+    /// The particle's contact dashpots from the last force evaluation, for the point-implicit
+    /// damping (`dem::implicit`).
+    pub damping: Vec<DampingBlock>,
     /// The id the next inserted particle gets.
     pub next_id: u64,
 }
@@ -61,6 +65,7 @@ impl Particles {
         self.force.push([0.0; 3]);
         self.torque.push([0.0; 3]);
         self.f_ext.push([0.0; 3]);
+        self.damping.push(DampingBlock::default());
         id
     }
 
@@ -87,6 +92,7 @@ impl Particles {
         r(&mut self.force, keep);
         r(&mut self.torque, keep);
         r(&mut self.f_ext, keep);
+        r(&mut self.damping, keep);
     }
 
     /// Reorder all arrays so that new index `k` holds old particle `perm[k]`, through reused
@@ -108,6 +114,7 @@ impl Particles {
         p(&mut self.force, perm, &mut s.v3);
         p(&mut self.torque, perm, &mut s.v3);
         p(&mut self.f_ext, perm, &mut s.v3);
+        p(&mut self.damping, perm, &mut s.blocks);
     }
 }
 
@@ -116,6 +123,7 @@ impl Particles {
 pub struct PermuteScratch {
     pub v3: Vec<V3>,
     pub f1: Vec<f64>,
+    pub blocks: Vec<DampingBlock>,
     pub u64s: Vec<u64>,
     pub u16s: Vec<u16>,
 }

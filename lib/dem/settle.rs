@@ -297,6 +297,8 @@ pub fn boxed_bed(
         skin_horizon_steps: 0,
         contact,
         blowup: BlowupLimits::default(),
+        // The stages' default scheme; benches compare the explicit one by editing the config.
+        implicit_damping: true,
     };
     let walls = vec![
         Wall {

@@ -36,6 +36,9 @@ pub struct StabilityParams {
     pub cohesion: bool,
     /// The area the linear cohesion acts through (`dem::contact::cohesion`).
     pub cohesion_area: CohesionArea,
+    /// The integrator's dashpots point-implicit (`dem::forces::half_kick`): each mode is then
+    /// stable below w h = 2 whatever its damping; explicit: w^2 h^2 + 2 g h < 4.
+    pub implicit_damping: bool,
     /// |g| [m/s^2].
     pub gravity_m_s2: f64,
     /// Bed depth [m] for the overburden load on the deepest contacts (0: a single layer).
@@ -82,6 +85,7 @@ impl StabilityParams {
             r_min_m,
             cohesion,
             cohesion_area: CohesionArea::default(),
+            implicit_damping: false,
             gravity_m_s2: 9.81,
             bed_depth_m,
             solid_fraction: 0.6,
@@ -169,6 +173,12 @@ pub fn analyse(p: &StabilityParams) -> StabilityAnalysis {
     let c_t = 2.0 * (5.0f64 / 6.0).sqrt() * beta * (s_t * m_star).sqrt();
     // Normal stiffness of the total force: Hertz tangent minus the cohesion slope.
     let k_n = s_n - kc;
+    // Under the point-implicit damping the dashpots leave the limit (module doc).
+    let (c_n, c_t) = if p.implicit_damping {
+        (0.0, 0.0)
+    } else {
+        (c_n, c_t)
+    };
     let h_n = critical_step(k_n / m_star, c_n / m_star);
     let h_t = critical_step(3.5 * s_t / m_star, 3.5 * c_t / m_star);
     let a = p.mode_factor;

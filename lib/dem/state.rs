@@ -121,6 +121,7 @@ impl World {
             ("force", p.force.len()),
             ("torque", p.torque.len()),
             ("external force", p.f_ext.len()),
+            ("damping", p.damping.len()),
         ];
         for (name, l) in lens {
             if l != n {

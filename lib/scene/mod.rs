@@ -23,6 +23,7 @@ pub mod names {
     pub const COHESION: &[&str] = &["linear_area", "none"];
     pub const ROLLING: &[&str] = &["cdt", "none"];
     pub const COHESION_AREA: &[&str] = &crate::dem::CohesionArea::NAMES;
+    pub const DAMPING: &[&str] = &["implicit", "explicit"];
     pub const FRICTION_NORMAL_FORCE: &[&str] = &crate::dem::FrictionNormalForce::NAMES;
     pub const DRAG: &[&str] = &["zhao2016", "schiller_naumann", "di_felice", "gidaspow"];
     pub const VOID_FRACTION: &[&str] = &["divided", "diffused"];

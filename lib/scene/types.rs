@@ -180,6 +180,13 @@ pub struct Dem {
         skip_serializing_if = "d::is_default_friction_normal_force"
     )]
     pub friction_normal_force: String,
+    /// How the integrator takes the contact dashpots: "implicit" (each particle's own velocity
+    /// and spin at the end of the step, `lib/dem/implicit.rs`: the stable step is then set by
+    /// the contact stiffness, 5 times the explicit one for the paper's e = 0.01) or "explicit"
+    /// (at the half-step velocities, as LIGGGHTS; every run before this key). Default
+    /// "implicit". Written into every scene, so a run of either kind cannot continue the other.
+    #[serde(default = "d::damping")]
+    pub damping: String,
     /// Rolling-friction model by name. Default constant directional torque (EDEM type A).
     #[serde(default = "d::rolling")]
     pub rolling: String,
@@ -238,7 +245,9 @@ pub struct Couple {
     /// Simulated time at which the coupled run stops [s]. Default 1.0 s, the paper's stable time.
     #[serde(default = "d::end_time_s")]
     pub end_time_s: f64,
-    /// DEM steps per CFD step [-]. Default 50, inside the paper's 10-100 (Sect. 4.2).
+    /// DEM steps per CFD step [-]. Default 10, the bottom of the paper's 10-100 (Sect. 4.2): with
+    /// the implicit dashpots' step (0.29 T_R) the CFD step is then 2.3e-4 s for Case 1, the
+    /// coupling interval of the earlier 50 explicit steps of 0.057 T_R.
     #[serde(default = "d::dem_steps_per_cfd_step")]
     pub dem_steps_per_cfd_step: u32,
     /// Snapshot interval [s] (particles and fields for plots and profiles).
@@ -364,6 +373,9 @@ pub(crate) mod d {
     pub fn rolling() -> String {
         "cdt".into()
     }
+    pub fn damping() -> String {
+        "implicit".into()
+    }
     pub fn cohesion_area() -> String {
         "hertz".into()
     }
@@ -413,7 +425,7 @@ pub(crate) mod d {
         1.0
     }
     pub fn dem_steps_per_cfd_step() -> u32 {
-        50
+        10
     }
     pub fn snapshot_interval_s() -> f64 {
         0.05

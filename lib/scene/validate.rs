@@ -196,6 +196,7 @@ pub(super) fn check(s: &Scene, file: &Path) -> Result<(), SceneError> {
     c.name("dem.cohesion", &dm.cohesion, names::COHESION)?;
     c.name("dem.rolling", &dm.rolling, names::ROLLING)?;
     c.name("dem.cohesion_area", &dm.cohesion_area, names::COHESION_AREA)?;
+    c.name("dem.damping", &dm.damping, names::DAMPING)?;
     c.name(
         "dem.friction_normal_force",
         &dm.friction_normal_force,

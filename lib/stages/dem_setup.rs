@@ -137,6 +137,7 @@ pub fn time_step(
     })?;
     let params = StabilityParams {
         cohesion_area: area,
+        implicit_damping: s.dem.damping == "implicit",
         ..StabilityParams::for_bed(
             pm.clone(),
             *table.interaction(PARTICLE_MATERIAL as usize, PARTICLE_MATERIAL as usize),
@@ -314,6 +315,7 @@ pub fn empty_world(
         skin_horizon_steps: s.dem.skin_horizon_steps,
         contact,
         blowup: blowup_limits(s, dt),
+        implicit_damping: s.dem.damping == "implicit",
     };
     let walls = stepped_roof(
         x0,

@@ -85,8 +85,10 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
         let gamma_t = gamma_n * p.damp_t_over_n;
         let v_n = dot(c.v_rel, n);
         let mut f_n = f_el - gamma_n * v_n;
+        let mut dashpot_n = gamma_n;
         if self.clip_attractive && f_n < 0.0 {
             f_n = 0.0;
+            dashpot_n = 0.0;
         }
         let f_contact = f_n;
         f_n -= self.cohesion.force(p.k_coh, c);
@@ -107,7 +109,8 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
         h = add(h, scale(v_t, c.dt));
         let f_t_max = p.mu_s * f_cap;
         let f_spring2 = s_t * s_t * norm2(h);
-        let f_t = if f_spring2 > f_t_max * f_t_max {
+        let slipping = f_spring2 > f_t_max * f_t_max;
+        let f_t = if slipping {
             // Coulomb slip, Eq. (17): cap the spring at mu_s |F_n| and shrink the history to it.
             let ratio = f_t_max / f_spring2.sqrt();
             h = scale(h, ratio);
@@ -131,10 +134,13 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
             c.inv_inertia_j,
             c.dt,
         );
+        // A slipping contact's tangential force is the Coulomb cap, with no dashpot behind it.
+        let dashpot_t = if slipping { 0.0 } else { gamma_t };
         ContactOutput {
             force_i,
             torque_i: add(scale(nxf, -c.r_i), tr_i),
             torque_j: add(scale(nxf, -c.r_j), tr_j),
+            damping: [dashpot_n, dashpot_t],
         }
     }
 }

@@ -52,6 +52,9 @@ pub struct ContactOutput {
     pub torque_i: V3,
     /// Torque on j [N m].
     pub torque_j: V3,
+    /// The contact's dashpots [normal, tangential] [kg/s] for the point-implicit damping
+    /// (`dem::implicit`); zero where none acts (a clipped normal force, a slipping contact).
+    pub damping: [f64; 2],
 }
 
 /// A contact force law with a per-contact tangential history (displacement [m]).

@@ -1,0 +1,274 @@
+//! Issue 27: the point-implicit dashpots (`lib/dem/implicit.rs`). The block solve against a
+//! hand-reduced 2 x 2 system, the pair's stability limit (w h < 2 whatever the damping, where the
+//! explicit dashpot needs w^2 h^2 + 2 g h < 4), the stability analysis' limits, and the paper's
+//! e = 0.01 restitution at the stages' default step.
+
+use snowdrift::dem::implicit::{solve_spd6, DampingBlock};
+use snowdrift::dem::material::{effective, Interaction, Material, MaterialTable};
+use snowdrift::dem::stability::{analyse, critical_step, StabilityParams};
+use snowdrift::dem::{
+    BlowupLimits, CohesionKind, ContactModelSpec, DemConfig, DemRng, DiameterDistribution, Domain,
+    World,
+};
+
+const R: f64 = 1.5e-3;
+
+#[test]
+fn block_solve_matches_the_hand_reduced_rolling_system() {
+    // One contact below the particle (n = +z): a tangential force F along x couples v_x with
+    // w_y through the contact point's slip v_x - r w_y. Eliminating w_y from the two rows,
+    //   dv_x (m + dt c_t - (dt c_t r)^2 / (I + dt c_t r^2)) = h F,
+    //   dw_y = dt c_t r dv_x / (I + dt c_t r^2);
+    // along z only the normal dashpot acts: dv_z = h F_z / (m + dt c_n).
+    let (m, r, dt, h) = (4.24e-7, R, 2e-5, 1e-5);
+    let inertia = 0.4 * m * r * r;
+    let (c_n, c_t) = (3.0e-3, 2.5e-3);
+    let mut b = DampingBlock::default();
+    b.add([0.0, 0.0, 1.0], c_n, c_t);
+    let (fx, fz) = (1e-6, -2e-6);
+    let (dv, dw) = b.kick(m, 1.0 / inertia, r, dt, h, [fx, 0.0, fz], [0.0; 3]);
+    let k = dt * c_t * r;
+    let want_vx = h * fx / (m + dt * c_t - k * k / (inertia + dt * c_t * r * r));
+    let want_wy = k * want_vx / (inertia + dt * c_t * r * r);
+    println!(
+        "dv_x {:.6e} (hand {want_vx:.6e}), dw_y {:.6e} (hand {want_wy:.6e})",
+        dv[0], dw[1]
+    );
+    assert!((dv[0] / want_vx - 1.0).abs() < 1e-12);
+    assert!((dw[1] / want_wy - 1.0).abs() < 1e-12);
+    assert!((dv[2] / (h * fz / (m + dt * c_n)) - 1.0).abs() < 1e-12);
+    assert!(dv[1].abs() < 1e-30 && dw[0].abs() < 1e-30 && dw[2].abs() < 1e-30);
+    // Rolling without slip is not resisted: a torque and force that move v_x and w_y together
+    // (dv_x = r dw_y) as on a free sphere give the free sphere's response.
+    let (f, t) = (1e-6, -0.4 * 1e-6 * r);
+    let (dv, dw) = b.kick(m, 1.0 / inertia, r, dt, h, [f, 0.0, 0.0], [0.0, -t, 0.0]);
+    println!(
+        "free-rolling split: dv_x {:.6e} vs h F / m {:.6e}",
+        dv[0],
+        h * f / m
+    );
+    assert!((dv[0] / (h * f / m) - 1.0).abs() < 1e-9);
+    assert!((dv[0] - r * dw[1]).abs() < 1e-9 * dv[0].abs());
+    // No dashpot: the explicit kick.
+    let (dv, _) =
+        DampingBlock::default().kick(m, 1.0 / inertia, r, dt, h, [fx, 0.0, 0.0], [0.0; 3]);
+    assert!((dv[0] / (h * fx / m) - 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn spd6_solve_against_a_known_system() {
+    let mut a = [[0.0; 6]; 6];
+    for (i, row) in a.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = if i == j {
+                10.0 + i as f64
+            } else {
+                1.0 / (1.0 + (i + j) as f64)
+            };
+        }
+    }
+    let x0 = [1.0, -2.0, 0.5, 3.0, -1.0, 0.25];
+    let mut b = [0.0; 6];
+    for i in 0..6 {
+        b[i] = (0..6).map(|j| a[i][j] * x0[j]).sum();
+    }
+    let x = solve_spd6(&a, b);
+    for i in 0..6 {
+        assert!((x[i] - x0[i]).abs() < 1e-13, "{x:?}");
+    }
+}
+
+/// Two cohesive grains resting head-on at delta_c, set oscillating at 1e-3 m/s, stepped at
+/// w h = `wh` for the linearised mode there (k_n = S_n - K pi R*, m*); returns the largest
+/// speed over the last 100 of 1000 steps, or the error that stopped the run.
+fn pair_oscillation(wh: f64, implicit: bool, cohesive_damping: bool) -> Result<f64, String> {
+    let e = if cohesive_damping { 0.01 } else { 1.0 };
+    let it = Interaction {
+        restitution: e,
+        static_friction: 0.0,
+        rolling_friction: 0.0,
+        cohesion_energy_density_j_m3: 11000.0,
+    };
+    let mats = MaterialTable::new(
+        vec![Material::snow_zhao2016(), Material::concrete()],
+        &[(0, 0, it), (0, 1, it), (1, 1, it)],
+    )
+    .unwrap();
+    let p = *mats.pair(0, 0);
+    let m = 30.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let (ms, rs) = (effective(m, m), effective(R, R));
+    let kc = 11000.0 * std::f64::consts::PI * rs;
+    let dc = (3.0 * kc / (4.0 * p.e_star * rs.sqrt())).powi(2);
+    let k_n = 2.0 * p.e_star * (rs * dc).sqrt() - kc;
+    let w = (k_n / ms).sqrt();
+    let cfg = DemConfig {
+        dt_s: wh / w,
+        gravity_m_s2: [0.0; 3],
+        domain: Domain {
+            x_min: -1.0,
+            x_max: 1.0,
+            z_min: -1.0,
+            z_max: 1.0,
+            span_m: 0.011,
+        },
+        skin_m: 3e-4,
+        skin_horizon_steps: 0,
+        contact: ContactModelSpec::default(),
+        blowup: BlowupLimits {
+            max_overlap_ratio: 0.5,
+            ke_window_steps: 0,
+            ..Default::default()
+        },
+        implicit_damping: implicit,
+    };
+    let mut world = World::new(cfg, mats, vec![], DemRng::new(1, 0)).unwrap();
+    world
+        .add_particle([-R + 0.5 * dc, 0.005, 0.0], R, 0)
+        .unwrap();
+    world
+        .add_particle([R - 0.5 * dc, 0.005, 0.0], R, 0)
+        .unwrap();
+    world.particles.vel[0] = [1e-3, 0.0, 0.0];
+    world.particles.vel[1] = [-1e-3, 0.0, 0.0];
+    world.invalidate();
+    let mut vmax: f64 = 0.0;
+    for k in 0..1000 {
+        world.step().map_err(|e| e.to_string())?;
+        let gap = (world.particles.pos[1][0] - world.particles.pos[0][0]).abs() - 2.0 * R;
+        if gap > 0.0 {
+            return Err(format!("separated at step {k}"));
+        }
+        if k >= 900 {
+            for v in &world.particles.vel {
+                vmax = vmax.max(v[0].abs());
+            }
+        }
+    }
+    Ok(vmax)
+}
+
+#[test]
+fn implicit_dashpots_leave_the_stability_limit() {
+    // At the cohesive rest the damping ratio is sqrt(5/6) |beta| sqrt(S_n / k_n) = 1.31
+    // (S_n = 3 k_n there). The explicit dashpot's analysed pair limit, (wh)^2 + 5.22 wh < 4,
+    // is wh < 0.68; measured here it lies between 0.8 and 1.0 (the analysis is conservative,
+    // and the stages use it with the bed's mode factor measured on a bed). Implicit: wh < 2.
+    let b = snowdrift::dem::material::beta_from_restitution(0.01).abs();
+    let g_over_w = 2.0 * (5.0f64 / 6.0).sqrt() * b * 3f64.sqrt();
+    let explicit_limit = critical_step(1.0, g_over_w);
+    println!("pair limit w h: explicit analysed {explicit_limit:.3}, implicit 2");
+    assert!((explicit_limit - 0.68).abs() < 0.01, "{explicit_limit}");
+    assert!(pair_oscillation(0.8, false, true).unwrap() < 1e-4);
+    assert!(
+        pair_oscillation(1.0, false, true).is_err(),
+        "explicit at w h = 1 diverges"
+    );
+    for wh in [1.0, 1.5, 1.9] {
+        let v = pair_oscillation(wh, true, true).unwrap();
+        println!("implicit at w h {wh}: largest speed over the last 100 steps {v:.3e} m/s");
+        assert!(v < 1e-4, "implicit at w h {wh}: {v}");
+    }
+    // Undamped (e = 1) both schemes are leapfrog: stable below w h = 2 only.
+    assert!(pair_oscillation(1.9, true, false).is_ok());
+    assert!(pair_oscillation(2.1, true, false).is_err());
+}
+
+#[test]
+fn analysis_limits_for_both_schemes() {
+    let d = DiameterDistribution::zhao2016();
+    let base = StabilityParams::for_bed(
+        Material::snow_zhao2016(),
+        Interaction::snow_snow_zhao2016(),
+        0.5 * d.min_m(),
+        true,
+        0.1,
+    );
+    let ex = analyse(&base);
+    let im = analyse(&StabilityParams {
+        implicit_damping: true,
+        ..base.clone()
+    });
+    // Implicit: the bed's tangential mode undamped, h = 2 / sqrt(A 3.5 S_t / m*).
+    let m = 30.0 * 4.0 / 3.0 * std::f64::consts::PI * base.r_min_m.powi(3);
+    let want = 2.0 / (base.mode_factor * 3.5 * im.s_t / (0.5 * m)).sqrt();
+    println!(
+        "critical fraction explicit {:.4}, implicit {:.4} (ratio {:.2}); implicit h {:.4e} s vs hand {want:.4e} s",
+        ex.critical_fraction,
+        im.critical_fraction,
+        im.critical_fraction / ex.critical_fraction,
+        im.h_bed_s
+    );
+    assert!((im.h_bed_s / want - 1.0).abs() < 1e-9);
+    assert!(im.critical_fraction / ex.critical_fraction > 4.5);
+    assert_eq!(im.safe_fraction, 0.5 * im.critical_fraction);
+}
+
+#[test]
+fn paper_restitution_at_the_stage_step() {
+    // The stages' default dt for the paper's snow (safe fraction of the implicit analysis, T_R at
+    // the smallest radius) against a head-on collision at 1 m/s (about 10 steps per contact).
+    let ls = snowdrift::scene::Scene::load(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/tsuchiya2002.toml"),
+    )
+    .unwrap();
+    let table = snowdrift::stages::dem_setup::material_table(&ls.scene).unwrap();
+    let ts = snowdrift::stages::dem_setup::time_step(&ls, &table, None, false).unwrap();
+    let p = *table.pair(0, 0);
+    let m = 30.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let (ms, rs) = (effective(m, m), effective(R, R));
+    let v = 1.0;
+    let tc = 2.87 * (ms * ms / (rs * p.e_star * p.e_star * v)).powf(0.2);
+    let cfg = DemConfig {
+        dt_s: ts.dt_s,
+        gravity_m_s2: [0.0; 3],
+        domain: Domain {
+            x_min: -1.0,
+            x_max: 1.0,
+            z_min: -1.0,
+            z_max: 1.0,
+            span_m: 0.011,
+        },
+        skin_m: 3e-4,
+        skin_horizon_steps: 0,
+        contact: ContactModelSpec {
+            cohesion: CohesionKind::None,
+            ..Default::default()
+        },
+        blowup: BlowupLimits {
+            ke_window_steps: 0,
+            ..Default::default()
+        },
+        implicit_damping: true,
+    };
+    let collide = |implicit: bool| {
+        let mut w = World::new(
+            DemConfig {
+                implicit_damping: implicit,
+                ..cfg
+            },
+            table.clone(),
+            vec![],
+            DemRng::new(1, 0),
+        )
+        .unwrap();
+        let gap = 0.2 * v * tc;
+        w.add_particle([-R - gap, 0.005, 0.0], R, 0).unwrap();
+        w.add_particle([R + gap, 0.005, 0.0], R, 0).unwrap();
+        w.particles.vel[0] = [0.5 * v, 0.0, 0.0];
+        w.particles.vel[1] = [-0.5 * v, 0.0, 0.0];
+        w.invalidate();
+        for _ in 0..200 {
+            w.step().unwrap();
+        }
+        let ia = w.particles.id.iter().position(|&i| i == 0).unwrap();
+        (w.particles.vel[1 - ia][0] - w.particles.vel[ia][0]) / v
+    };
+    let (e_im, e_ex) = (collide(true), collide(false));
+    println!(
+        "dt {:.3e} s = {:.4} T_R, {:.1} steps per contact: realised e {e_im:.5} implicit, {e_ex:.5} explicit (input 0.01)",
+        ts.dt_s,
+        ts.fraction,
+        tc / ts.dt_s
+    );
+    assert!((e_im - 0.01).abs() < 0.002, "{e_im}");
+}

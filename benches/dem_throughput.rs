@@ -111,6 +111,7 @@ fn throughput() {
         spec.cohesion = snowdrift::dem::CohesionKind::None;
     }
     let mut w = boxed_bed(n, width, 0.011, frac, spec, 5).unwrap();
+    w.config.implicit_damping = std::env::var("DEM_IMPLICIT_DAMPING").map_or(true, |v| v != "0");
     let t0 = Instant::now();
     let n_settle: u64 = std::env::var("DEM_SETTLE_STEPS")
         .ok()

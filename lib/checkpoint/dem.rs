@@ -4,7 +4,7 @@
 use super::io::*;
 use super::{CheckpointError, CheckpointReader, CheckpointWriter, Result};
 use crate::dem::blowup::KeMonitor;
-use crate::dem::implicit::DampingBlock;
+use crate::dem::implicit::DampingFactor;
 use crate::dem::{DemState, PairContacts, Particles, RngState, WallContacts};
 
 pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
@@ -42,14 +42,15 @@ pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
         let flat: Vec<f64> = p
             .damping
             .iter()
-            .flat_map(|d| d.normal.into_iter().chain(d.tangential).chain(d.cross))
+            .flat_map(|d| d.a22_inv.into_iter().chain(d.schur_inv).chain(d.c))
             .collect();
         write_f64(
             &g,
-            "damping_block",
+            "damping_factor",
             &flat,
-            "kg/s, 15 per particle: sum c_n n n^T and sum c_t (I - n n^T) packed (xx yy zz xy xz yz), \
-             sum c_t n (the point-implicit damping of the next half kick, dem::implicit)",
+            "15 per particle: the implicit dashpot block's inverse rotational part [1/(kg m^2)] \
+             and inverse Schur complement [1/kg] packed (xx yy zz xy xz yz), and dt r sum c_t n \
+             [kg m] (the next half kick's, dem::implicit)",
         )?;
 
         let c = w.root().create_group("contacts")?;
@@ -134,24 +135,29 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
         // Files written before the point-implicit damping hold none: the first half kick then
         // sees no dashpots (the explicit scheme's kick).
         let mut particles = particles;
-        particles.damping = match read_f64(&g, "damping_block") {
+        particles.damping = match read_f64(&g, "damping_factor") {
             Ok(f) if f.len() == 15 * particles.id.len() => f
                 .chunks_exact(15)
-                .map(|c| DampingBlock {
-                    normal: c[0..6].try_into().expect("6"),
-                    tangential: c[6..12].try_into().expect("6"),
-                    cross: c[12..15].try_into().expect("3"),
+                .map(|c| DampingFactor {
+                    a22_inv: c[0..6].try_into().expect("6"),
+                    schur_inv: c[6..12].try_into().expect("6"),
+                    c: c[12..15].try_into().expect("3"),
                 })
                 .collect(),
             Ok(f) => {
                 return Err(format!(
-                    "particles/damping_block has {} values, 15 per particle expected",
+                    "particles/damping_factor has {} values, 15 per particle expected",
                     f.len()
                 )
                 .as_str()
                 .into())
             }
-            Err(_) => vec![DampingBlock::default(); particles.id.len()],
+            Err(_) => particles
+                .mass
+                .iter()
+                .zip(&particles.inv_inertia)
+                .map(|(&m, &ii)| DampingFactor::free(m, ii))
+                .collect(),
         };
         let seed_v = read_u8(&d, "seed")?;
         let seed: [u8; 32] = seed_v

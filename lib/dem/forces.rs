@@ -10,7 +10,7 @@
 use rayon::prelude::*;
 
 use super::contact::{ContactInput, ContactLaw};
-use super::implicit::DampingBlock;
+use super::implicit::{DampingBlock, DampingFactor};
 use super::material::{effective, MaterialTable};
 use super::neighbours::{NeighbourList, Reaction, SyncPtr, WallHistory};
 use super::particles::Particles;
@@ -41,13 +41,11 @@ fn peak_max(a: OverlapPeak, b: OverlapPeak) -> OverlapPeak {
 }
 
 /// The closing half kick of velocity Verlet, fused into the gather so that the particle arrays
-/// are streamed once per step: gravity `g` [m/s^2], half step `h` [s] and `dt_implicit`, the
-/// full step under the point-implicit damping, 0 under the explicit scheme (see [`half_kick`]).
+/// are streamed once per step: gravity `g` [m/s^2] and half step `h` [s].
 #[derive(Clone, Copy, Debug)]
 pub struct FusedKick {
     pub h: f64,
     pub g: V3,
-    pub dt_implicit: f64,
 }
 
 /// Unchecked read of `s[i]`.
@@ -93,7 +91,9 @@ struct GatherChunk<'c> {
     base: usize,
     force: &'c mut [V3],
     torque: &'c mut [V3],
-    damping: &'c mut [DampingBlock],
+    /// The owner pass' partial dashpot sums, and the factored blocks written here.
+    dsum: &'c [DampingBlock],
+    damping: &'c mut [DampingFactor],
     vel: &'c mut [V3],
     omega: &'c mut [V3],
     ke: &'c mut [f64],
@@ -243,6 +243,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
             nl: &NeighbourList,
             nw: usize,
             kick: Option<FusedKick>,
+            dt_implicit: f64,
         ) -> (OverlapPeak, KickSummary);
     }
 
@@ -253,6 +254,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         nl: &NeighbourList,
         nw: usize,
         kick: Option<FusedKick>,
+        dt_implicit: f64,
     ) -> (OverlapPeak, KickSummary) {
         let (bs, bp, reaction, reach) = (
             &nl.b_start[..],
@@ -270,11 +272,13 @@ impl<L: ContactLaw> Kernel<'_, L> {
             &self.inv_inertia[base..base + m],
             &self.f_ext[base..base + m],
         );
-        let (force, torque, damping) = (
+        let (force, torque, dsum, damping) = (
             &mut ch.force[..m],
             &mut ch.torque[..m],
+            &ch.dsum[..m],
             &mut ch.damping[..m],
         );
+        let radius = &self.radius[base..base + m];
         let (vel, omega, ke) = (&mut ch.vel[..m], &mut ch.omega[..m], &mut ch.ke[..m]);
         let mut peak = OverlapPeak::default();
         let mut sum = KickSummary::default();
@@ -282,7 +286,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
             let i = base + l;
             let mut fb: V3 = [0.0; 3];
             let mut tb: V3 = [0.0; 3];
-            let mut ds = damping[l];
+            let mut ds = dsum[l];
             // Without a branch on `touching`: a pair not in contact holds a zero reaction
             // (zeroed at the rebuild and when a contact ends), and adding +0.0 to a sum that
             // starts at +0.0 leaves its bits unchanged.
@@ -318,24 +322,14 @@ impl<L: ContactLaw> Kernel<'_, L> {
             }
             force[l] = fs;
             torque[l] = ts;
-            damping[l] = ds;
+            let implicit = dt_implicit > 0.0;
+            if implicit {
+                damping[l] = ds.factor(mass[l], inv_inertia[l], radius[l], dt_implicit);
+            }
             if let Some(k) = kick {
                 let (v, w) = (&mut vel[l], &mut omega[l]);
                 let (mi, ii) = (mass[l], inv_inertia[l]);
-                half_kick(
-                    mi,
-                    ii,
-                    self.radius[i],
-                    &ds,
-                    k.dt_implicit,
-                    fs,
-                    f_ext[l],
-                    ts,
-                    k.g,
-                    k.h,
-                    v,
-                    w,
-                );
+                half_kick(mi, ii, &damping[l], implicit, fs, f_ext[l], ts, k.g, k.h, v, w);
                 let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
                 let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
                 ke[l] = 0.5 * (mi * v2 + w2 / ii);
@@ -423,6 +417,8 @@ pub fn compute_forces<L: ContactLaw>(
     domain: &Domain,
     dt: f64,
     kick: Option<FusedKick>,
+    dt_implicit: f64,
+    dsum: &mut [DampingBlock],
     ke: &mut [f64],
 ) -> (OverlapPeak, KickSummary) {
     let n = parts.len();
@@ -439,6 +435,7 @@ pub fn compute_forces<L: ContactLaw>(
             && nl.reaction.len() == np
             && nl.b_pairs.len() == np
             && ke.len() == n
+            && dsum.len() == n
             && wh.n_walls >= walls.len().max(1)
             && wh.hist.len() == n * wh.n_walls,
         "neighbour list not built for the current particles"
@@ -486,7 +483,7 @@ pub fn compute_forces<L: ContactLaw>(
         force
             .par_chunks_mut(CHUNK)
             .zip(torque.par_chunks_mut(CHUNK))
-            .zip(damping.par_chunks_mut(CHUNK))
+            .zip(dsum.par_chunks_mut(CHUNK))
             .enumerate()
             .map(move |(c, ((fc, tc), dc))| {
                 kern.owner_chunk(c * CHUNK, fc, tc, dc, vel, omega, own, pb, slots)
@@ -501,6 +498,7 @@ pub fn compute_forces<L: ContactLaw>(
     let (peak_walls, summary) = force
         .par_chunks_mut(CHUNK)
         .zip(torque.par_chunks_mut(CHUNK))
+        .zip(dsum.par_chunks(CHUNK))
         .zip(damping.par_chunks_mut(CHUNK))
         .zip(vel.par_chunks_mut(CHUNK))
         .zip(omega.par_chunks_mut(CHUNK))
@@ -508,11 +506,12 @@ pub fn compute_forces<L: ContactLaw>(
         .zip(wh.hist.par_chunks_mut(CHUNK * nw))
         .zip(wh.touching.par_chunks_mut(CHUNK * nw))
         .enumerate()
-        .map(|(c, (((((((fc, tc), dc), vc), oc), kc), hc), htc))| {
+        .map(|(c, ((((((((fc, tc), sc), dc), vc), oc), kc), hc), htc))| {
             let ch = GatherChunk {
                 base: c * CHUNK,
                 force: fc,
                 torque: tc,
+                dsum: sc,
                 damping: dc,
                 vel: vc,
                 omega: oc,
@@ -520,7 +519,7 @@ pub fn compute_forces<L: ContactLaw>(
                 wall_hist: hc,
                 wall_touching: htc,
             };
-            kern.gather_chunk(ch, nl, nw, kick)
+            kern.gather_chunk(ch, nl, nw, kick, dt_implicit)
         })
         .reduce(
             || (OverlapPeak::default(), KickSummary::default()),
@@ -567,18 +566,16 @@ impl KickSummary {
     }
 }
 
-/// A half kick v += h a, w += h T/I with a = (F + F_ext)/m + g, Eq. (9)-(10); under the
-/// point-implicit damping (`dt_implicit` = the full step > 0) the particle's own velocity and
-/// spin in its dashpots are taken at the end of the step (`dem::implicit`), explicit otherwise
-/// (`dt_implicit` = 0).
+/// A half kick v += h a, w += h T/I with a = (F + F_ext)/m + g, Eq. (9)-(10); with `implicit`
+/// the particle's own velocity and spin in its dashpots are taken at the end of the step
+/// through its factored block (`dem::implicit`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn half_kick(
     m: f64,
     ii: f64,
-    r: f64,
-    damping: &DampingBlock,
-    dt_implicit: f64,
+    damping: &DampingFactor,
+    implicit: bool,
     f: V3,
     fe: V3,
     t: V3,
@@ -587,7 +584,7 @@ pub fn half_kick(
     v: &mut V3,
     w: &mut V3,
 ) {
-    if dt_implicit == 0.0 {
+    if !implicit {
         let im = 1.0 / m;
         for c in 0..3 {
             v[c] += h * ((f[c] + fe[c]) * im + g[c]);
@@ -599,7 +596,7 @@ pub fn half_kick(
             f[1] + fe[1] + m * g[1],
             f[2] + fe[2] + m * g[2],
         ];
-        let (dv, dw) = damping.kick(m, ii, r, dt_implicit, h, ft, t);
+        let (dv, dw) = damping.kick(h, ft, t);
         for c in 0..3 {
             v[c] += dv[c];
             w[c] += dw[c];

@@ -59,50 +59,122 @@ impl DampingBlock {
         }
     }
 
-    /// (dv, dw) of a half kick `h` with the full step `dt` in the implicit block, for a
-    /// particle of mass `m`, inverse inertia `ii` and radius `r` under force `f` (contact,
-    /// external and gravity) and torque `t`.
-    #[allow(clippy::too_many_arguments)] // the particle's four scalars and the kick's three
+    /// The block's factor for a particle of mass `m`, inverse inertia `ii` and radius `r` at the
+    /// full step `dt` (see [`DampingFactor`]).
     #[inline(always)]
-    pub fn kick(&self, m: f64, ii: f64, r: f64, dt: f64, h: f64, f: V3, t: V3) -> (V3, V3) {
-        let inertia = 1.0 / ii;
-        let sym = |p: &[f64; 6], s: f64, d: f64| -> [[f64; 3]; 3] {
-            [
-                [d + s * p[0], s * p[3], s * p[4]],
-                [s * p[3], d + s * p[1], s * p[5]],
-                [s * p[4], s * p[5], d + s * p[2]],
-            ]
-        };
-        let mut vv = sym(&self.tangential, dt, m);
-        let nn = sym(&self.normal, dt, 0.0);
-        for a in 0..3 {
-            for b in 0..3 {
-                vv[a][b] += nn[a][b];
-            }
+    pub fn factor(&self, m: f64, ii: f64, r: f64, dt: f64) -> DampingFactor {
+        let mut a11 = [0.0; 6];
+        let mut a22 = [0.0; 6];
+        let (d22, rr) = (1.0 / ii, dt * r * r);
+        for k in 0..6 {
+            let eye = if k < 3 { 1.0 } else { 0.0 };
+            a11[k] = m * eye + dt * (self.normal[k] + self.tangential[k]);
+            a22[k] = d22 * eye + rr * self.tangential[k];
         }
-        let ww = sym(&self.tangential, dt * r * r, inertia);
-        // dt r [s]_x: the cross block (v rows, w columns); its transpose below the diagonal.
-        let s = [
+        let c = [
             dt * r * self.cross[0],
             dt * r * self.cross[1],
             dt * r * self.cross[2],
         ];
-        let vw = [[0.0, -s[2], s[1]], [s[2], 0.0, -s[0]], [-s[1], s[0], 0.0]];
-        let mut a = [[0.0; 6]; 6];
-        for i in 0..3 {
-            for j in 0..3 {
-                a[i][j] = vv[i][j];
-                a[i + 3][j + 3] = ww[i][j];
-                a[i][j + 3] = vw[i][j];
-                a[j + 3][i] = vw[i][j];
-            }
+        let a22_inv = sym_inverse(&a22);
+        // Schur complement A11 - A12 A22^-1 A12^T with A12 = [c]x: column by column,
+        // [c]x A22^-1 [c]x^T e_k = c x (A22^-1 (e_k x c)).
+        let mut schur = a11;
+        let cols: [V3; 3] = [
+            cross(c, sym_mul(&a22_inv, cross([1.0, 0.0, 0.0], c))),
+            cross(c, sym_mul(&a22_inv, cross([0.0, 1.0, 0.0], c))),
+            cross(c, sym_mul(&a22_inv, cross([0.0, 0.0, 1.0], c))),
+        ];
+        for (k, (i, j)) in SYM_INDEX.iter().enumerate() {
+            schur[k] -= cols[*j][*i];
         }
-        let x = solve_spd6(
-            &a,
-            [h * f[0], h * f[1], h * f[2], h * t[0], h * t[1], h * t[2]],
-        );
-        ([x[0], x[1], x[2]], [x[3], x[4], x[5]])
+        DampingFactor {
+            a22_inv,
+            schur_inv: sym_inverse(&schur),
+            c,
+        }
     }
+}
+
+/// The implicit block of one particle, factored for its half kicks: with A12 = [c]x (c = dt r
+/// sum c_t n), the inverse of the rotational block and of the Schur complement of the
+/// translational one, packed symmetric (xx, yy, zz, xy, xz, yz). Solving is then three 3 x 3
+/// products and two cross products per half kick; a particle without contacts has the plain
+/// inverse mass and inertia.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DampingFactor {
+    pub a22_inv: [f64; 6],
+    pub schur_inv: [f64; 6],
+    pub c: V3,
+}
+
+impl DampingFactor {
+    /// The factor of a particle without dashpots: the explicit kick, 1/m and 1/I.
+    pub fn free(m: f64, ii: f64) -> Self {
+        let im = 1.0 / m;
+        DampingFactor {
+            a22_inv: [ii, ii, ii, 0.0, 0.0, 0.0],
+            schur_inv: [im, im, im, 0.0, 0.0, 0.0],
+            c: [0.0; 3],
+        }
+    }
+
+    /// (dv, dw) of a half kick `h` under force `f` (contact, external and gravity) and torque
+    /// `t`: the block solve of the module doc.
+    #[inline(always)]
+    pub fn kick(&self, h: f64, f: V3, t: V3) -> (V3, V3) {
+        let b1 = [h * f[0], h * f[1], h * f[2]];
+        let b2 = [h * t[0], h * t[1], h * t[2]];
+        let y2 = sym_mul(&self.a22_inv, b2);
+        let cy = cross(self.c, y2);
+        let dv = sym_mul(&self.schur_inv, [b1[0] - cy[0], b1[1] - cy[1], b1[2] - cy[2]]);
+        let cx = cross(self.c, dv);
+        let dw = sym_mul(&self.a22_inv, [b2[0] + cx[0], b2[1] + cx[1], b2[2] + cx[2]]);
+        (dv, dw)
+    }
+}
+
+/// (row, column) of each packed symmetric entry.
+const SYM_INDEX: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+
+#[inline(always)]
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Packed symmetric 3 x 3 times a vector.
+#[inline(always)]
+fn sym_mul(a: &[f64; 6], x: V3) -> V3 {
+    [
+        a[0] * x[0] + a[3] * x[1] + a[4] * x[2],
+        a[3] * x[0] + a[1] * x[1] + a[5] * x[2],
+        a[4] * x[0] + a[5] * x[1] + a[2] * x[2],
+    ]
+}
+
+/// Inverse of a packed symmetric positive definite 3 x 3 (adjugate over the determinant).
+#[inline(always)]
+fn sym_inverse(a: &[f64; 6]) -> [f64; 6] {
+    let (xx, yy, zz, xy, xz, yz) = (a[0], a[1], a[2], a[3], a[4], a[5]);
+    let c00 = yy * zz - yz * yz;
+    let c11 = xx * zz - xz * xz;
+    let c22 = xx * yy - xy * xy;
+    let c01 = xz * yz - xy * zz;
+    let c02 = xy * yz - xz * yy;
+    let c12 = xy * xz - xx * yz;
+    let inv_det = 1.0 / (xx * c00 + xy * c01 + xz * c02);
+    [
+        c00 * inv_det,
+        c11 * inv_det,
+        c22 * inv_det,
+        c01 * inv_det,
+        c02 * inv_det,
+        c12 * inv_det,
+    ]
 }
 
 /// Solve A x = b for a symmetric positive definite 6 x 6 A (Cholesky; no pivoting is needed).

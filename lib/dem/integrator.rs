@@ -23,7 +23,7 @@ use super::contact::{
     NoRolling, RollingKind,
 };
 use super::forces::{compute_forces, half_kick, FusedKick, KickSummary, OverlapPeak};
-use super::implicit::DampingBlock;
+use super::implicit::{DampingBlock, DampingFactor};
 use super::material::MaterialTable;
 use super::neighbours::{NeighbourList, WallHistory};
 use super::particles::Particles;
@@ -64,8 +64,7 @@ impl KickParams {
             force: &[V3],
             torque: &[V3],
             f_ext: &[V3],
-            damping: &[DampingBlock],
-            radius: &[f64],
+            damping: &[DampingFactor],
             ref_pos: &[V3],
             disp_weight: &[f64],
         ) -> KickSummary;
@@ -83,13 +82,13 @@ impl KickParams {
         force: &[V3],
         torque: &[V3],
         f_ext: &[V3],
-        damping: &[DampingBlock],
-        radius: &[f64],
+        damping: &[DampingFactor],
         ref_pos: &[V3],
         disp_weight: &[f64],
     ) -> KickSummary {
         let n = x.len();
-        let (damping, radius) = (&damping[..n], &radius[..n]);
+        let damping = &damping[..n];
+        let implicit = self.dt_implicit > 0.0;
         // Equal lengths let the compiler drop the bounds checks below.
         let (v, w, mass, inv_inertia) = (&mut v[..n], &mut w[..n], &mass[..n], &inv_inertia[..n]);
         let (force, torque, f_ext) = (&force[..n], &torque[..n], &f_ext[..n]);
@@ -99,9 +98,8 @@ impl KickParams {
             half_kick(
                 mass[i],
                 inv_inertia[i],
-                radius[i],
                 &damping[i],
-                self.dt_implicit,
+                implicit,
                 force[i],
                 f_ext[i],
                 torque[i],
@@ -187,6 +185,8 @@ pub struct World {
     pub(crate) ke: KeMonitor,
     keep: Vec<bool>,
     ke_buf: Vec<f64>,
+    /// Scratch of the force pass: each particle's dashpot sums over the pairs it owns.
+    damp_sum: Vec<DampingBlock>,
     last: StepInfo,
     /// Wall-clock time spent per phase since construction (profiling; not part of the state).
     pub timings: PhaseTimings,
@@ -245,6 +245,7 @@ impl World {
             ke: KeMonitor::new(),
             keep: Vec::new(),
             ke_buf: Vec::new(),
+            damp_sum: Vec::new(),
             timings: PhaseTimings::default(),
             last: StepInfo::default(),
         })
@@ -357,6 +358,8 @@ impl World {
         let dt_implicit = self.dt_implicit();
         let g = self.config.gravity_m_s2;
         self.ke_buf.resize(self.particles.len(), 0.0);
+        self.damp_sum
+            .resize(self.particles.len(), DampingBlock::default());
         macro_rules! run {
             ($c:expr, $r:expr) => {{
                 let law = HertzMindlin {
@@ -375,14 +378,12 @@ impl World {
                     &self.config.domain,
                     dt,
                     if kick {
-                        Some(FusedKick {
-                            h: 0.5 * dt,
-                            g,
-                            dt_implicit,
-                        })
+                        Some(FusedKick { h: 0.5 * dt, g })
                     } else {
                         None
                     },
+                    dt_implicit,
+                    &mut self.damp_sum,
                     &mut self.ke_buf,
                 )
             }};
@@ -431,18 +432,10 @@ impl World {
             torque,
             f_ext,
             damping,
-            radius,
             ..
         } = &mut self.particles;
-        let (mass, inv_inertia, force, torque, f_ext, damping, radius) = (
-            &*mass,
-            &*inv_inertia,
-            &*force,
-            &*torque,
-            &*f_ext,
-            &*damping,
-            &*radius,
-        );
+        let (mass, inv_inertia, force, torque, f_ext, damping) =
+            (&*mass, &*inv_inertia, &*force, &*torque, &*f_ext, &*damping);
         const CHUNK: usize = 2048;
         pos.par_chunks_mut(CHUNK)
             .zip(vel.par_chunks_mut(CHUNK))
@@ -474,7 +467,6 @@ impl World {
                     &torque[b..e],
                     &f_ext[b..e],
                     &damping[b..e],
-                    &radius[b..e],
                     r,
                     wt,
                 )

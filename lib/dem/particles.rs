@@ -4,7 +4,7 @@
 
 use rand_distr::{Distribution, Normal};
 
-use super::implicit::DampingBlock;
+use super::implicit::DampingFactor;
 use super::rng::DemRng;
 use super::vec3::V3;
 
@@ -34,9 +34,9 @@ pub struct Particles {
     /// External force [N] (drag, pressure gradient, buoyancy), written by the coupling between
     /// steps and held constant over a step.
     pub f_ext: Vec<V3>,
-    /// The particle's contact dashpots from the last force evaluation, for the point-implicit
-    /// damping (`dem::implicit`).
-    pub damping: Vec<DampingBlock>,
+    /// The particle's implicit dashpot block from the last force evaluation, factored for the
+    /// next half kicks (`dem::implicit`; unused under the explicit scheme).
+    pub damping: Vec<DampingFactor>,
     /// The id the next inserted particle gets.
     pub next_id: u64,
 }
@@ -65,7 +65,8 @@ impl Particles {
         self.force.push([0.0; 3]);
         self.torque.push([0.0; 3]);
         self.f_ext.push([0.0; 3]);
-        self.damping.push(DampingBlock::default());
+        self.damping
+            .push(DampingFactor::free(mass, 1.0 / (0.4 * mass * radius * radius)));
         id
     }
 
@@ -123,7 +124,7 @@ impl Particles {
 pub struct PermuteScratch {
     pub v3: Vec<V3>,
     pub f1: Vec<f64>,
-    pub blocks: Vec<DampingBlock>,
+    pub blocks: Vec<DampingFactor>,
     pub u64s: Vec<u64>,
     pub u16s: Vec<u16>,
 }

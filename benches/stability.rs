@@ -37,12 +37,56 @@ enum Outcome {
     Undetected(f64),
 }
 
-fn point(fraction: f64, cohesion: bool) -> (Outcome, u64) {
+/// One row of the DEM map: the dashpot scheme and the snow-snow interaction.
+#[derive(Clone, Copy, Debug)]
+struct DemCase {
+    implicit: bool,
+    cohesion: bool,
+    restitution: f64,
+    k_j_m3: f64,
+}
+
+impl DemCase {
+    fn label(&self) -> String {
+        let scheme = if self.implicit {
+            "implicit"
+        } else {
+            "explicit"
+        };
+        if self.cohesion {
+            format!("{scheme}, e {}, K {:.0}", self.restitution, self.k_j_m3)
+        } else {
+            format!("{scheme}, e {}, no cohesion", self.restitution)
+        }
+    }
+    fn interaction(&self) -> Interaction {
+        Interaction {
+            restitution: self.restitution,
+            cohesion_energy_density_j_m3: self.k_j_m3,
+            ..Interaction::snow_snow_zhao2016()
+        }
+    }
+}
+
+/// A bed still moving faster than this (r.m.s.) at the end is agitated: at rest by the map's
+/// 1 cm/s, but not quiet (a settled bed of the stable steps sits at 1-5e-4 m/s).
+const QUIET_RMS_M_S: f64 = 1e-3;
+
+fn point(fraction: f64, case: DemCase) -> (Outcome, u64) {
     let mut spec = ContactModelSpec::default();
-    if !cohesion {
+    if !case.cohesion {
         spec.cohesion = CohesionKind::None;
     }
     let mut w = boxed_bed(400, 0.03, 0.011, fraction, spec, 3).unwrap();
+    w.config.implicit_damping = case.implicit;
+    let it = case.interaction();
+    let wall = Interaction::snow_concrete_zhao2016();
+    w.materials = snowdrift::dem::MaterialTable::new(
+        vec![Material::snow_zhao2016(), Material::concrete()],
+        &[(0, 0, it), (0, 1, wall), (1, 1, wall)],
+    )
+    .unwrap();
+    w.invalidate();
     while w.time_s < T_END_S {
         if let Err(e) = w.step() {
             return (
@@ -183,70 +227,121 @@ fn map_chart(map: &[MapPoint], out: &std::path::Path) {
 fn dem_axis(out: &std::path::Path) -> Vec<MapPoint> {
     let mut pts = vec![];
     let d = DiameterDistribution::zhao2016();
-    let params = |cohesion: bool| {
-        StabilityParams::for_bed(
-            Material::snow_zhao2016(),
-            Interaction::snow_snow_zhao2016(),
-            0.5 * d.min_m(),
-            cohesion,
-            0.02,
-        )
-    };
-    let fractions = [0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0];
+    let cases = [
+        DemCase {
+            implicit: true,
+            cohesion: true,
+            restitution: 0.01,
+            k_j_m3: 11000.0,
+        },
+        DemCase {
+            implicit: true,
+            cohesion: true,
+            restitution: 0.01,
+            k_j_m3: 22000.0,
+        },
+        DemCase {
+            implicit: true,
+            cohesion: true,
+            restitution: 0.5,
+            k_j_m3: 11000.0,
+        },
+        DemCase {
+            implicit: true,
+            cohesion: false,
+            restitution: 0.01,
+            k_j_m3: 0.0,
+        },
+        DemCase {
+            implicit: false,
+            cohesion: true,
+            restitution: 0.01,
+            k_j_m3: 11000.0,
+        },
+        DemCase {
+            implicit: false,
+            cohesion: true,
+            restitution: 0.01,
+            k_j_m3: 22000.0,
+        },
+        DemCase {
+            implicit: false,
+            cohesion: false,
+            restitution: 0.01,
+            k_j_m3: 0.0,
+        },
+    ];
+    let fractions = [0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.75, 1.0, 1.5, 2.0];
     let mut csv = String::from(
         "# DEM stability map: 400 grains settled for 0.3 s (bench stability)\n\
-         dt_over_tr,cohesion,outcome,detail,steps,stage_refuses\n",
+         dt_over_tr,case,outcome,detail,steps,quiet,stage_refuses\n",
     );
     let mut md = String::from(
-        "| dt / T_R | cohesion | outcome | stage without --allow-unstable |\n|---|---|---|---|\n",
+        "dt/T_R at the mean radius. quiet: r.m.s. speed below 1e-3 m/s at 0.3 s; rest: below \
+         1e-2 m/s. The stages' critical and default (safe) fractions are the analysis' (T_R at \
+         the smallest radius, converted).\n\n\
+         | case | critical (analysis) | stage default | dt / T_R | outcome | quiet | stage without --allow-unstable |\n\
+         |---|---|---|---|---|---|---|\n",
     );
     let mut series: Vec<(String, Vec<f64>, Vec<f64>)> = vec![
-        ("at rest".into(), vec![], vec![]),
+        ("at rest and quiet".into(), vec![], vec![]),
+        ("at rest, agitated (> 1e-3 m/s)".into(), vec![], vec![]),
         ("failure detected (exit 3)".into(), vec![], vec![]),
         ("moving, nothing detected".into(), vec![], vec![]),
     ];
-    for cohesion in [true, false] {
-        let critical = analyse(&params(cohesion)).critical_fraction;
+    for (row, case) in cases.iter().enumerate() {
+        let a = analyse(&StabilityParams {
+            implicit_damping: case.implicit,
+            ..StabilityParams::for_bed(
+                Material::snow_zhao2016(),
+                case.interaction(),
+                0.5 * d.min_m(),
+                case.cohesion,
+                0.02,
+            )
+        });
+        // boxed_bed's T_R is at the mean radius, the analysis' at the smallest (T_R ~ r).
+        let to_mean = d.min_m() / d.mean_m;
+        let (critical, safe) = (a.critical_fraction * to_mean, a.safe_fraction * to_mean);
         for &f in &fractions {
-            let (o, steps) = point(f, cohesion);
-            // boxed_bed's T_R is at the mean radius, the analysis' at the smallest (T_R ~ r).
-            let refuses = f * d.mean_m / d.min_m() > critical;
-            let (k, name, detail) = match &o {
-                Outcome::Rest(v) => (0, "rest", format!("rms {v:.2e} m/s")),
-                Outcome::Detected(s) => (1, "detected", s.clone()),
-                Outcome::Undetected(v) => (2, "undetected", format!("rms {v:.2e} m/s")),
-            };
-            eprintln!("dt/T_R {f}, cohesion {cohesion}: {name} ({detail})");
-            csv += &format!("{f},{cohesion},{name},{detail},{steps},{refuses}\n");
-            md += &format!(
-                "| {f} | {} | {name}: {detail} | {} |\n",
-                if cohesion { "on" } else { "off" },
-                if refuses {
-                    format!("refused (critical {critical:.3})")
-                } else {
-                    "runs".into()
+            let (o, steps) = point(f, *case);
+            let refuses = f > critical;
+            let (k, name, detail, quiet) = match &o {
+                Outcome::Rest(v) => {
+                    let q = *v < QUIET_RMS_M_S;
+                    (if q { 0 } else { 1 }, "rest", format!("rms {v:.2e} m/s"), q)
                 }
+                Outcome::Detected(s) => (2, "detected", s.clone(), false),
+                Outcome::Undetected(v) => (3, "undetected", format!("rms {v:.2e} m/s"), false),
+            };
+            eprintln!("dt/T_R {f}, {}: {name} ({detail})", case.label());
+            csv += &format!(
+                "{f},{},{name},{detail},{steps},{quiet},{refuses}\n",
+                case.label()
+            );
+            md += &format!(
+                "| {} | {critical:.3} | {safe:.3} | {f} | {name}: {detail} | {} | {} |\n",
+                case.label(),
+                if quiet { "yes" } else { "no" },
+                if refuses { "refused" } else { "runs" }
             );
             series[k].1.push(f);
-            series[k].2.push(if cohesion { 1.0 } else { 0.0 });
+            series[k].2.push(row as f64);
             pts.push(MapPoint {
-                row: format!(
-                    "DEM dt/T_R, cohesion {}",
-                    if cohesion { "on" } else { "off" }
-                ),
+                row: format!("DEM dt/T_R, {}", case.label()),
                 x: f,
-                class: [0, 1, 2][k],
+                class: [0, 0, 1, 2][k],
             });
         }
     }
     std::fs::write(out.join("stability-dem.csv"), csv).unwrap();
     std::fs::write(out.join("stability-dem.md"), md).unwrap();
     let mut chart = LineChart::new(
-        "DEM stability map (y = 1: cohesion on, 0: off)",
+        "DEM stability map: rows 0-3 implicit dashpots (K 11k, K 22k, e 0.5, no cohesion), 4-6 explicit (K 11k, K 22k, none)",
         "dt / T_R",
-        "cohesion",
+        "case",
     );
-    chart.y_range = Some((-0.5, 1.5));
+    chart.y_range = Some((-0.5, cases.len() as f64 + 1.0));
     for (j, (name, x, y)) in series.into_iter().enumerate() {
         if !x.is_empty() {
             chart

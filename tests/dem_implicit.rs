@@ -26,7 +26,9 @@ fn block_solve_matches_the_hand_reduced_rolling_system() {
     let mut b = DampingBlock::default();
     b.add([0.0, 0.0, 1.0], c_n, c_t);
     let (fx, fz) = (1e-6, -2e-6);
-    let (dv, dw) = b.factor(m, 1.0 / inertia, r, dt).kick(h, [fx, 0.0, fz], [0.0; 3]);
+    let (dv, dw) = b
+        .factor(m, 1.0 / inertia, r, dt)
+        .kick(h, [fx, 0.0, fz], [0.0; 3]);
     let k = dt * c_t * r;
     let want_vx = h * fx / (m + dt * c_t - k * k / (inertia + dt * c_t * r * r));
     let want_wy = k * want_vx / (inertia + dt * c_t * r * r);
@@ -41,7 +43,9 @@ fn block_solve_matches_the_hand_reduced_rolling_system() {
     // Rolling without slip is not resisted: a torque and force that move v_x and w_y together
     // (dv_x = r dw_y) as on a free sphere give the free sphere's response.
     let (f, t) = (1e-6, -0.4 * 1e-6 * r);
-    let (dv, dw) = b.factor(m, 1.0 / inertia, r, dt).kick(h, [f, 0.0, 0.0], [0.0, -t, 0.0]);
+    let (dv, dw) = b
+        .factor(m, 1.0 / inertia, r, dt)
+        .kick(h, [f, 0.0, 0.0], [0.0, -t, 0.0]);
     println!(
         "free-rolling split: dv_x {:.6e} vs h F / m {:.6e}",
         dv[0],
@@ -50,8 +54,9 @@ fn block_solve_matches_the_hand_reduced_rolling_system() {
     assert!((dv[0] / (h * f / m) - 1.0).abs() < 1e-9);
     assert!((dv[0] - r * dw[1]).abs() < 1e-9 * dv[0].abs());
     // No dashpot: the explicit kick.
-    let (dv, _) =
-        DampingBlock::default().factor(m, 1.0 / inertia, r, dt).kick(h, [fx, 0.0, 0.0], [0.0; 3]);
+    let (dv, _) = DampingBlock::default()
+        .factor(m, 1.0 / inertia, r, dt)
+        .kick(h, [fx, 0.0, 0.0], [0.0; 3]);
     assert!((dv[0] / (h * fx / m) - 1.0).abs() < 1e-15);
 }
 
@@ -61,7 +66,13 @@ fn factored_kick_equals_the_assembled_block_solve() {
     // and solved by Cholesky, against the factored kick (Schur complement of the rotation).
     let (m, r, dt, h) = (4.24e-7, R, 2e-5, 1e-5);
     let inertia = 0.4 * m * r * r;
-    let dirs: [[f64; 3]; 5] = [[0.0, 0.0, 1.0], [0.6, 0.0, 0.8], [-0.3, 0.4, -0.866], [1.0, 0.0, 0.0], [0.0, -0.8, 0.6]];
+    let dirs: [[f64; 3]; 5] = [
+        [0.0, 0.0, 1.0],
+        [0.6, 0.0, 0.8],
+        [-0.3, 0.4, -0.866],
+        [1.0, 0.0, 0.0],
+        [0.0, -0.8, 0.6],
+    ];
     let mut b = DampingBlock::default();
     let mut a = [[0.0; 6]; 6];
     for i in 0..3 {
@@ -71,7 +82,10 @@ fn factored_kick_equals_the_assembled_block_solve() {
     for (k, d) in dirs.iter().enumerate() {
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let n = [d[0] / l, d[1] / l, d[2] / l];
-        let (c_n, c_t) = (1e-3 * (1.0 + k as f64), if k == 3 { 0.0 } else { 7e-4 * (2.0 + k as f64) });
+        let (c_n, c_t) = (
+            1e-3 * (1.0 + k as f64),
+            if k == 3 { 0.0 } else { 7e-4 * (2.0 + k as f64) },
+        );
         b.add(n, c_n, c_t);
         let nx = [[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]];
         for i in 0..3 {
@@ -85,11 +99,20 @@ fn factored_kick_equals_the_assembled_block_solve() {
         }
     }
     let (f, t) = ([1e-6, -3e-7, 2e-6], [4e-10, 1e-10, -2e-10]);
-    let x = solve_spd6(&a, [h * f[0], h * f[1], h * f[2], h * t[0], h * t[1], h * t[2]]);
+    let x = solve_spd6(
+        &a,
+        [h * f[0], h * f[1], h * f[2], h * t[0], h * t[1], h * t[2]],
+    );
     let (dv, dw) = b.factor(m, 1.0 / inertia, r, dt).kick(h, f, t);
     for k in 0..3 {
-        assert!((dv[k] - x[k]).abs() < 1e-10 * x[k].abs().max(1e-12), "{dv:?} {x:?}");
-        assert!((dw[k] - x[k + 3]).abs() < 1e-10 * x[k + 3].abs().max(1e-9), "{dw:?} {x:?}");
+        assert!(
+            (dv[k] - x[k]).abs() < 1e-10 * x[k].abs().max(1e-12),
+            "{dv:?} {x:?}"
+        );
+        assert!(
+            (dw[k] - x[k + 3]).abs() < 1e-10 * x[k + 3].abs().max(1e-9),
+            "{dw:?} {x:?}"
+        );
     }
 }
 

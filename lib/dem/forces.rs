@@ -329,7 +329,19 @@ impl<L: ContactLaw> Kernel<'_, L> {
             if let Some(k) = kick {
                 let (v, w) = (&mut vel[l], &mut omega[l]);
                 let (mi, ii) = (mass[l], inv_inertia[l]);
-                half_kick(mi, ii, &damping[l], implicit, fs, f_ext[l], ts, k.g, k.h, v, w);
+                half_kick(
+                    mi,
+                    ii,
+                    &damping[l],
+                    implicit,
+                    fs,
+                    f_ext[l],
+                    ts,
+                    k.g,
+                    k.h,
+                    v,
+                    w,
+                );
                 let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
                 let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
                 ke[l] = 0.5 * (mi * v2 + w2 / ii);

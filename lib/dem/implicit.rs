@@ -127,7 +127,10 @@ impl DampingFactor {
         let b2 = [h * t[0], h * t[1], h * t[2]];
         let y2 = sym_mul(&self.a22_inv, b2);
         let cy = cross(self.c, y2);
-        let dv = sym_mul(&self.schur_inv, [b1[0] - cy[0], b1[1] - cy[1], b1[2] - cy[2]]);
+        let dv = sym_mul(
+            &self.schur_inv,
+            [b1[0] - cy[0], b1[1] - cy[1], b1[2] - cy[2]],
+        );
         let cx = cross(self.c, dv);
         let dw = sym_mul(&self.a22_inv, [b2[0] + cx[0], b2[1] + cx[1], b2[2] + cx[2]]);
         (dv, dw)

@@ -65,8 +65,10 @@ impl Particles {
         self.force.push([0.0; 3]);
         self.torque.push([0.0; 3]);
         self.f_ext.push([0.0; 3]);
-        self.damping
-            .push(DampingFactor::free(mass, 1.0 / (0.4 * mass * radius * radius)));
+        self.damping.push(DampingFactor::free(
+            mass,
+            1.0 / (0.4 * mass * radius * radius),
+        ));
         id
     }
 

@@ -333,3 +333,38 @@ fn paper_restitution_at_the_stage_step() {
     );
     assert!((e_im - 0.01).abs() < 0.002, "{e_im}");
 }
+
+#[test]
+fn a_material_set_without_a_stable_step_is_refused() {
+    // A snow whose Young's modulus makes the Rayleigh step and the contact stiffness infinite
+    // is caught by the material table; one whose cohesion never lets a contact rest (the
+    // resting overlap diverges) leaves the analysis without a critical step: refused, naming
+    // the keys.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("snowdrift-nostep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mats = std::fs::read_to_string(root.join("data/materials/zhao2016.toml"))
+        .unwrap()
+        .replace("youngs_modulus_pa = 2.858e5", "youngs_modulus_pa = 1.0e-3");
+    std::fs::write(dir.join("m.toml"), mats).unwrap();
+    let text = std::fs::read_to_string(root.join("pipelines/quick.toml"))
+        .unwrap()
+        .replace(
+            "[geometry]",
+            &format!(
+                "[materials]\nfile = \"{}\"\n\n[geometry]",
+                dir.join("m.toml").display()
+            ),
+        );
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let ls = snowdrift::scene::Scene::load(dir.join("s.toml")).unwrap();
+    let table = snowdrift::stages::dem_setup::material_table(&ls.scene).unwrap();
+    let e = snowdrift::stages::dem_setup::time_step(&ls, &table, None, false).unwrap_err();
+    println!("{}", e.message);
+    assert_eq!(e.code, 2);
+    assert!(
+        e.message.contains("resting overlap") || e.message.contains("no stable DEM step"),
+        "{}",
+        e.message
+    );
+}

@@ -177,6 +177,23 @@ pub fn time_step(
             s.materials.file,
         )));
     }
+    if !(analysis.critical_fraction.is_finite() && analysis.critical_fraction > 0.0) {
+        return Err(StageError::bad_input(format!(
+            "{}: the stability analysis finds no stable DEM step for [materials] particle = \"{}\" \
+             in {} with [dem] cohesion = \"{}\", cohesion_area = \"{}\", damping = \"{}\" \
+             (critical fraction {} of the Rayleigh step {:.3e} s; resting overlap {:.3e} m); \
+             allowed: a material set whose critical fraction is finite and > 0",
+            ls.path.display(),
+            s.materials.particle,
+            s.materials.file,
+            s.dem.cohesion,
+            s.dem.cohesion_area,
+            s.dem.damping,
+            analysis.critical_fraction,
+            t_r,
+            analysis.delta_rest_m
+        )));
+    }
     let (fraction, origin) = match requested.or(s.dem.dt_fraction) {
         None => (analysis.safe_fraction, "chosen by the stability analysis (safe fraction)".to_string()),
         Some(f) if f > analysis.critical_fraction && !allow_unstable => {

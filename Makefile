@@ -23,7 +23,7 @@ help:
 	@echo "make bench-cfd                              steady air vs OpenFOAM simpleFoam on the same mesh (~25 min)"
 	@echo "make calibrate                              the Eq. (34) sweep of short coupled runs on the quick scene (~40 min)"
 	@echo "make pareto [PARETO_JOBS=2]                 speed-accuracy sweep on the quick roof -> validation/pareto (~40 min)"
-	@echo "make cohesion-study                         coarse-grained Case 1 under each cohesion reading -> validation/cohesion (~7 h)"
+	@echo "make cohesion-study                         coarse-grained Case 1 under each cohesion reading -> validation/cohesion (~4-5 h)"
 
 # System packages: libhdf5 for the checkpoints, h5dump for inspecting them. Installed only if absent.
 deps:
@@ -184,11 +184,13 @@ $(PARETO_REPORT)/pareto.csv: $(PARETO_POINTS:%=$(PARETO_OUT)/%/profile/metrics.j
 	  $(if $(wildcard $(PARETO_PLAN:.toml=.notes.md)),--notes $(PARETO_PLAN:.toml=.notes.md)) -o $(PARETO_REPORT)
 endif
 
-# The cohesion sensitivity study (issue 25): the coarse-grained Case 1 to 3.0 s under each reading
-# of the friction cap and the cohesive area, as points of the pareto sweep's resumable chains
-# (one at a time: each takes both cores), then the comparison -> validation/cohesion/. About 7 h
-# on this 2-core machine; interrupted, the same command resumes every point where it stopped, and
-# `make cohesion-report` compares whatever has finished so far.
+# The cohesion sensitivity study (issue 25), also the accuracy check of the implicit dashpots
+# (issue 27): the coarse-grained Case 1 to 3.0 s under each reading of the friction cap and the
+# cohesive area, beside two bed seeds at the explicit dashpots' step, as points of the pareto
+# sweep's resumable chains (one at a time: each takes both cores), then the comparison ->
+# validation/cohesion/. About 4-5 h on this 2-core machine (each explicit point about 70 min, each
+# implicit one 25-45 min); interrupted, the same command resumes every point where it stopped,
+# and `make cohesion-report` compares whatever has finished or is running so far.
 COHESION_PLAN ?= pipelines/cohesion/case1-cg2.toml
 COHESION_OUT  ?= out/cohesion
 COHESION_REPORT ?= validation/cohesion

@@ -181,6 +181,8 @@ fn sym_inverse(a: &[f64; 6]) -> [f64; 6] {
 }
 
 /// Solve A x = b for a symmetric positive definite 6 x 6 A (Cholesky; no pivoting is needed).
+/// The reference the factored kick is tested against.
+#[allow(clippy::needless_range_loop)] // the factor and the triangular solves index by row and column
 #[inline(always)]
 pub fn solve_spd6(a: &[[f64; 6]; 6], b: [f64; 6]) -> [f64; 6] {
     let mut l = [[0.0; 6]; 6];

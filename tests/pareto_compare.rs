@@ -58,6 +58,11 @@ fn point(sweep: &Path, plan: &ParetoPlan, id: &str, s: &[f64], done: bool, n_res
     std::fs::write(prof.join("metrics.json"), m.to_string()).unwrap();
     if done {
         std::fs::write(dir.join("run/done"), "").unwrap();
+        std::fs::write(
+            dir.join("run/diagnostics.csv"),
+            "time [s],particles_on_roof [1],particles_airborne [1]\n0.0,1300,0\n1.0,1234,5\n",
+        )
+        .unwrap();
         for (t0, t1, wall, dem) in [(0.0, 0.5, 100.0, 90.0), (0.5, 1.0, 140.0, 130.0)] {
             let row = CostRow {
                 t_start_s: t0,
@@ -120,11 +125,17 @@ fn study_figures_against_hand_values() {
     assert!((b.bare_length_h - 0.2).abs() < 1e-12 && (o.bare_length_h - 0.3).abs() < 1e-12);
     // End: the last two bins' mean: (1.4 + 0.9)/2 = 1.15.
     assert!((b.end_s_over_sd - 1.15).abs() < 1e-12);
-    // quick.toml: l = 1, span 0.011 m: grains = resting parcels.
+    // quick.toml: l = 1, span 0.011 m. Finished: the coupled stage's last on-roof count
+    // (diagnostics.csv); running: the profile's resting grains.
     assert!(
-        (b.grains_on_roof - 1000.0).abs() < 1e-9,
+        (b.grains_on_roof - 1234.0).abs() < 1e-9,
         "{}",
         b.grains_on_roof
+    );
+    assert!(
+        (o.grains_on_roof - 990.0).abs() < 1e-9,
+        "{}",
+        o.grains_on_roof
     );
     // Cost: 240 s over 1.0 s, DEM 220/240; none for a running point.
     let (w, d) = (b.wall_per_sim_s.unwrap(), b.dem_share.unwrap());

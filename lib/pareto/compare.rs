@@ -11,8 +11,9 @@
 //! - the end's depth over the last `end_bins` bins against S_d (below 1: eroded below the
 //!   initial depth, the paper's Fig. 10 pit);
 //! - the peak's x/H and s/S_d;
-//! - the grains resting on the roof (the profile's count, parcels times l^3, scaled to the
-//!   criteria's slab);
+//! - the grains on the roof at the end (the coupled stage's count of criterion (4),
+//!   run/diagnostics.csv, parcels times l^3, scaled to the criteria's slab; for a running point
+//!   the profile's resting grains, a stricter count);
 //! - the cost of the coupled run per simulated second (run/cost.tsv) and its DEM share;
 //! - the L2 and largest-bin difference of s/S_d from the reference point.
 
@@ -51,6 +52,17 @@ pub struct PointFigures {
 pub(crate) fn read_json(path: &Path) -> Result<serde_json::Value, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// `particles_on_roof` of the last row of a coupled run's diagnostics.csv.
+fn last_on_roof(csv: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(csv).ok()?;
+    let mut lines = text.lines();
+    let col = lines
+        .next()?
+        .split(',')
+        .position(|h| h.starts_with("particles_on_roof"))?;
+    lines.last()?.split(',').nth(col)?.trim().parse().ok()
 }
 
 /// Leading bins below [`BARE_S_OVER_SD`], as a length in H (bins of equal width).
@@ -140,9 +152,10 @@ pub fn collect(plan: &ParetoPlan, sweep: &Path, count_span_m: f64) -> Vec<PointF
             f.bare_length_h = bare_length_h(&prof);
             if let Ok(ls) = crate::scene::Scene::load(dir.join("scene.toml")) {
                 let l = ls.scene.dem.coarse_grain_factor;
-                f.grains_on_roof =
-                    m["n_resting"].as_f64().unwrap_or(f64::NAN) * l * l * l * count_span_m
-                        / ls.scene.geometry.span_m;
+                let parcels = last_on_roof(&dir.join("run").join("diagnostics.csv"))
+                    .filter(|_| status == "finished")
+                    .unwrap_or(m["n_resting"].as_f64().unwrap_or(f64::NAN));
+                f.grains_on_roof = parcels * l * l * l * count_span_m / ls.scene.geometry.span_m;
             }
             if status == "finished" {
                 let rows = crate::diagnostics::cost::read(&dir.join("run"));
@@ -205,18 +218,25 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
         } else {
             ""
         };
+        let num = |v: f64, d: usize| {
+            if v.is_finite() {
+                format!("{v:.d$}")
+            } else {
+                "-".into()
+            }
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.2} | {} | {} | {:.2} | {:.3}{eroded} | {peak} | {:.0} | {cost} | {diff} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {}{eroded} | {peak} | {} | {cost} | {diff} |",
             r.id,
             if r.change.is_empty() { "-" } else { &r.change },
             r.status,
-            r.t_end_s,
+            num(r.t_end_s, 2),
             opt(r.t_stable_s, 3),
             opt(r.final_change, 3),
-            r.bare_length_h,
-            r.end_s_over_sd,
-            r.grains_on_roof,
+            num(r.bare_length_h, 2),
+            num(r.end_s_over_sd, 3),
+            num(r.grains_on_roof, 0),
         );
     }
     let noise: Vec<&PointFigures> = rows.iter().filter(|r| is_noise(&r.knob)).collect();

@@ -261,7 +261,16 @@ fn analysis_limits_for_both_schemes() {
     );
     assert!((im.h_bed_s / want - 1.0).abs() < 1e-9);
     assert!(im.critical_fraction / ex.critical_fraction > 4.5);
-    assert_eq!(im.safe_fraction, 0.5 * im.critical_fraction);
+    // Explicit: the damped tangential mode, h = critical_step(A 3.5 S_t/m*, A 3.5 c_t/m*).
+    let b = snowdrift::dem::material::beta_from_restitution(0.01).abs();
+    let c_t = 2.0 * (5.0f64 / 6.0).sqrt() * b * (ex.s_t * 0.5 * m).sqrt();
+    let a = base.mode_factor * 3.5 / (0.5 * m);
+    let want_ex = critical_step(a * ex.s_t, a * c_t);
+    assert!(
+        (ex.h_bed_s / want_ex - 1.0).abs() < 1e-9,
+        "{} vs {want_ex}",
+        ex.h_bed_s
+    );
 }
 
 #[test]
@@ -336,10 +345,9 @@ fn paper_restitution_at_the_stage_step() {
 
 #[test]
 fn a_material_set_without_a_stable_step_is_refused() {
-    // A snow whose Young's modulus makes the Rayleigh step and the contact stiffness infinite
-    // is caught by the material table; one whose cohesion never lets a contact rest (the
-    // resting overlap diverges) leaves the analysis without a critical step: refused, naming
-    // the keys.
+    // A snow of E = 1e-3 Pa: cohesion pulls its contacts to an overlap of many radii (the
+    // Hertz force catches up with the linear cohesion only there), refused at stage start with
+    // the keys and the implied overlap, before the analysis' step is used.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = std::env::temp_dir().join(format!("snowdrift-nostep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -363,8 +371,163 @@ fn a_material_set_without_a_stable_step_is_refused() {
     println!("{}", e.message);
     assert_eq!(e.code, 2);
     assert!(
-        e.message.contains("resting overlap") || e.message.contains("no stable DEM step"),
+        e.message.contains("resting overlap") && e.message.contains("cohesion_area = \"hertz\""),
         "{}",
         e.message
     );
+}
+
+/// The block each side of a contact adds (`DampingBlock::add` with the normal from the partner,
+/// as the force kernel calls it) against the contact law itself: minus the derivative of the
+/// law's force and torque on each side with respect to that side's own velocity and spin, by
+/// central differences, at a step so small that the tangential spring's dt S_t is negligible
+/// beside the dashpot (1e-7 of it). Covers the cross block's sign, the partner's -n and a wall.
+#[test]
+fn block_equals_the_contact_laws_own_velocity_derivative() {
+    use snowdrift::dem::contact::{
+        ContactInput, ContactLaw, HertzMindlin, LinearCohesion, NoRolling,
+    };
+    let mats = MaterialTable::zhao2016();
+    let law = HertzMindlin {
+        cohesion: LinearCohesion::default(),
+        rolling: NoRolling,
+        clip_attractive: false,
+        friction_normal_force: Default::default(),
+    };
+    let m = 30.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let ii = 1.0 / (0.4 * m * R * R);
+    let n = {
+        let d = [0.3f64, -0.5, 0.81];
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        [d[0] / l, d[1] / l, d[2] / l]
+    };
+    let (ri, rj) = (R, 1.2e-3);
+    for wall in [false, true] {
+        let rj = if wall { 0.0 } else { rj };
+        let p = *mats.pair(0, if wall { 1 } else { 0 });
+        // State: velocities and spins of i and j (j's ignored for a wall).
+        let base: [f64; 12] = [
+            1e-3, -2e-3, 5e-4, 3.0, -1.0, 2.0, -4e-4, 1e-3, 2e-4, -1.0, 0.5, 1.5,
+        ];
+        let eval = |s: &[f64; 12]| -> ([f64; 6], [f64; 6], [f64; 2]) {
+            let (vi, wi) = ([s[0], s[1], s[2]], [s[3], s[4], s[5]]);
+            let (vj, wj) = if wall {
+                ([0.0; 3], [0.0; 3])
+            } else {
+                ([s[6], s[7], s[8]], [s[9], s[10], s[11]])
+            };
+            let arm = [
+                ri * wi[0] + rj * wj[0],
+                ri * wi[1] + rj * wj[1],
+                ri * wi[2] + rj * wj[2],
+            ];
+            let axn = [
+                arm[1] * n[2] - arm[2] * n[1],
+                arm[2] * n[0] - arm[0] * n[2],
+                arm[0] * n[1] - arm[1] * n[0],
+            ];
+            let c = ContactInput {
+                n,
+                delta: 2e-5,
+                v_rel: [
+                    vi[0] - vj[0] - axn[0],
+                    vi[1] - vj[1] - axn[1],
+                    vi[2] - vj[2] - axn[2],
+                ],
+                w_rel: [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]],
+                r_i: ri,
+                r_j: rj,
+                r_star: if wall { ri } else { ri * rj / (ri + rj) },
+                m_star: if wall { m } else { 0.5 * m },
+                inv_inertia_i: ii,
+                inv_inertia_j: if wall { 0.0 } else { ii },
+                dt: 1e-12,
+            };
+            let mut hist = [0.0; 3];
+            let o = law.evaluate(&c, &p, &mut hist);
+            let fi = o.force_i;
+            (
+                [
+                    fi[0],
+                    fi[1],
+                    fi[2],
+                    o.torque_i[0],
+                    o.torque_i[1],
+                    o.torque_i[2],
+                ],
+                [
+                    -fi[0],
+                    -fi[1],
+                    -fi[2],
+                    o.torque_j[0],
+                    o.torque_j[1],
+                    o.torque_j[2],
+                ],
+                o.damping,
+            )
+        };
+        let (_, _, damping) = eval(&base);
+        let sides: &[(usize, V3Sign)] = if wall {
+            &[(0, V3Sign::Plus)]
+        } else {
+            &[(0, V3Sign::Plus), (6, V3Sign::Minus)]
+        };
+        for &(off, sign) in sides {
+            let r = if off == 0 { ri } else { rj };
+            let nn = match sign {
+                V3Sign::Plus => n,
+                V3Sign::Minus => [-n[0], -n[1], -n[2]],
+            };
+            let mut b = DampingBlock::default();
+            b.add(nn, damping[0], damping[1]);
+            // The block as a 6 x 6 from the factor of a unit mass and inertia at dt = 1:
+            // A = I + B, recovered column by column from A^-1 by the reference solver.
+            let f = b.factor(1.0, 1.0, r, 1.0);
+            let mut ainv = [[0.0; 6]; 6];
+            for k in 0..6 {
+                let mut e = [0.0; 6];
+                e[k] = 1.0;
+                let (dv, dw) = f.kick(1.0, [e[0], e[1], e[2]], [e[3], e[4], e[5]]);
+                for i in 0..3 {
+                    ainv[i][k] = dv[i];
+                    ainv[i + 3][k] = dw[i];
+                }
+            }
+            let mut want = [[0.0; 6]; 6];
+            for k in 0..6 {
+                let mut e = [0.0; 6];
+                e[k] = 1.0;
+                // Column k of A = (A^-1)^-1 e_k.
+                let col = solve_spd6(&ainv, e);
+                for i in 0..6 {
+                    want[i][k] = col[i] - if i == k { 1.0 } else { 0.0 };
+                }
+            }
+            let scale = damping[0].max(damping[1]);
+            for k in 0..6 {
+                let eps = if k < 3 { 1e-6 } else { 1e-3 };
+                let (mut sp, mut sm) = (base, base);
+                sp[off + k] += eps;
+                sm[off + k] -= eps;
+                let pick = |s: &[f64; 12]| if off == 0 { eval(s).0 } else { eval(s).1 };
+                let (fp, fm) = (pick(&sp), pick(&sm));
+                for i in 0..6 {
+                    let d = -(fp[i] - fm[i]) / (2.0 * eps);
+                    let arm = |q: usize| if q < 3 { 1.0 } else { r };
+                    let tol = 1e-6 * scale * arm(i) * arm(k);
+                    assert!(
+                        (d - want[i][k]).abs() < tol,
+                        "wall {wall}, side {off}: B[{i}][{k}] law {d:.6e} vs block {:.6e}",
+                        want[i][k]
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+enum V3Sign {
+    Plus,
+    Minus,
 }

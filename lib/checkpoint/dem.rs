@@ -135,6 +135,7 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
         // Files written before the point-implicit damping hold none: the first half kick then
         // sees no dashpots (the explicit scheme's kick).
         let mut particles = particles;
+        let has_factor = g.link_exists("damping_factor");
         particles.damping = match read_f64(&g, "damping_factor") {
             Ok(f) if f.len() == 15 * particles.id.len() => f
                 .chunks_exact(15)
@@ -152,6 +153,7 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
                 .as_str()
                 .into())
             }
+            Err(e) if has_factor => return Err(e),
             Err(_) => particles
                 .mass
                 .iter()

@@ -172,8 +172,8 @@ pub struct Dem {
     pub cohesion_area: String,
     /// The normal force that caps the tangential force (Eq. (17)) and scales the rolling torque:
     /// "contact" (the spring-damper force of Eq. (15) before cohesion, as the paper writes and
-    /// EDEM computes) or "net" (after cohesion, in absolute value, as LIGGGHTS'
-    /// `tangential_reduce off`). Default "net" (`lib/dem/contact/hertz_mindlin.rs`). Left out of
+    /// EDEM computes; LIGGGHTS' default `tangential_reduce off` takes its absolute value) or
+    /// "net" (after cohesion, in absolute value, as LIGGGHTS' `tangential_reduce on`). Default "net" (`lib/dem/contact/hertz_mindlin.rs`). Left out of
     /// the written scene at the default.
     #[serde(
         default = "d::friction_normal_force",
@@ -185,6 +185,9 @@ pub struct Dem {
     /// the contact stiffness, 5 times the explicit one for the paper's e = 0.01) or "explicit"
     /// (at the half-step velocities, as LIGGGHTS; every run before this key). Default
     /// "implicit". Written into every scene, so a run of either kind cannot continue the other.
+    /// A scene file from before this key now runs implicit at the new step: to repeat such a
+    /// run exactly, add `damping = "explicit"` and `[couple] dem_steps_per_cfd_step = 50` (the
+    /// explicit scheme's results are bit for bit those of the earlier builds).
     #[serde(default = "d::damping")]
     pub damping: String,
     /// Rolling-friction model by name. Default constant directional torque (EDEM type A).

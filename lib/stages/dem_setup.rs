@@ -164,7 +164,7 @@ pub fn time_step(
              interaction.{pp}.cohesion_energy_density_j_m3 = {} and interaction.{pw}.\
              cohesion_energy_density_j_m3 = {} ({}) imply a resting overlap {what} of {ratio:.3} \
              of the radius; allowed: at most {MAX_RESTING_OVERLAP_RATIO} (Hertz contact); lower \
-             K or choose a smaller area",
+             K, choose a smaller area, or stiffen the snow (Young's modulus)",
             ls.path.display(),
             s.dem.cohesion,
             s.dem.cohesion_area,

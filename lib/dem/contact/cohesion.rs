@@ -13,7 +13,9 @@
 //!   model's between equal spheres and two times smaller against a geometry. So, with V2's
 //!   pi R* delta: A = 4 pi R* delta between particles and A = 2 pi R* delta against a wall. For
 //!   unequal spheres the original's definition differs (the reason EDEM replaced it); with the
-//!   snow's 1.7 % spread of diameters the difference is below 0.1 % of the force.
+//!   snow's 1.7 % spread of diameters the difference is below 0.1 % of the force. LIGGGHTS'
+//!   `cohesion sjkr2` (A = 2 pi (2 R*) delta between spheres, 2 pi r delta at a wall) is the
+//!   same area, written to match EDEM's.
 //! - `sjkr`: LIGGGHTS `cohesion sjkr`, the intersection disc of the two undeformed spheres,
 //!   A = pi a^2 with a^2 = ((r_i + r_j)^2 - d^2)(d^2 - (r_i - r_j)^2) / (4 d^2), d the centre
 //!   distance (LIGGGHTS documentation, gran_cohesion_sjkr); against a plane its limit

@@ -9,10 +9,12 @@
 //! - `contact`: F_cap = max(F_n, 0), the spring-damper force of Eq. (15) before cohesion. This
 //!   is Eq. (17) as the paper writes it, and EDEM's reading, where linear cohesion is an
 //!   additional model that adds a normal force after the base model has limited its own
-//!   tangential force. A resting cohesive contact then resists sliding and rolling with the
+//!   tangential force. LIGGGHTS' default (`tangential_reduce off`: the cohesion model does not
+//!   add its force to the one the tangential model caps by) is the same but for |F_n| in place
+//!   of max(F_n, 0). A resting cohesive contact then resists sliding and rolling with the
 //!   elastic force that balances the cohesion, not with the overburden alone.
 //! - `net`: F_cap = |F_n - F_c|, the net normal force after cohesion (LIGGGHTS with
-//!   `tangential_reduce off`). At a resting cohesive contact the elastic force nearly balances
+//!   `tangential_reduce on`). At a resting cohesive contact the elastic force nearly balances
 //!   the cohesion, so the cap is of the order of the overburden; and a contact pulled into net
 //!   tension gains capacity the further it is pulled (the absolute value). Kept for comparison
 //!   with runs made before the choice existed.
@@ -44,7 +46,7 @@ pub struct HertzMindlin<C: CohesionLaw, R: RollingLaw> {
 pub enum FrictionNormalForce {
     /// max(spring-damper force, 0), before cohesion: Eq. (17) as written, EDEM.
     Contact,
-    /// |spring-damper force - cohesion|: LIGGGHTS `tangential_reduce off`.
+    /// |spring-damper force - cohesion|: LIGGGHTS `tangential_reduce on`.
     #[default]
     Net,
 }

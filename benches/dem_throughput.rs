@@ -231,6 +231,13 @@ fn replay(args: &[String]) {
         max_cfd_steps_now: None,
     };
     let mut run = CoupledRun::resume(&ls, &grid, std::path::Path::new(a[2]), &opt).unwrap();
+    // DEM_SKIN_HORIZON: another skin horizon for the same state (a cost setting, lib/dem).
+    if let Some(h) = std::env::var("DEM_SKIN_HORIZON")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        run.world.config.skin_horizon_steps = h;
+    }
     let n = run.world.particles.len();
     let (t0, c0, r0) = (
         Instant::now(),

@@ -423,12 +423,12 @@ fn overlap_detector_sits_above_the_scenes_own_resting_overlap() {
         "resting grain {:.4} R, wall {:.4} R; overlap limit {limit:.4}",
         ts.resting.grain_ratio, ts.resting.wall_ratio
     );
-    assert!((limit - ts.resting.max_ratio() - 0.1).abs() < 1e-12);
-    assert!(ts.resting.grain_ratio > 0.2 && limit > 0.3);
+    assert!((limit - 25.0 / 16.0 * ts.resting.max_ratio() - 0.1).abs() < 1e-12);
+    assert!(ts.resting.grain_ratio > 0.2 && limit > 0.45);
     // The Hertz area keeps the old 0.1-and-a-little.
     let (_, hz) = scene_with("limit-hz", "", 11000.0);
     let hz = stage_time_step(&hz).unwrap().resting.overlap_limit();
-    assert!(hz > 0.1 && hz < 0.13, "{hz}");
+    assert!(hz > 0.12 && hz < 0.13, "{hz}");
 
     // Two grains resting at the v1 delta_c (no gravity): quiet under the scene's limit, a
     // blow-up under the fixed 0.1 R it replaces; and pressed to limit + 0.02 they are caught.
@@ -472,4 +472,67 @@ fn overlap_detector_sits_above_the_scenes_own_resting_overlap() {
         e.contains("overlap / radius") && e.contains("step 1 "),
         "{e}"
     );
+}
+
+/// Two grains touching at rest snap together under cohesion: undamped (e = 1) the overlap swings
+/// to (5/4)^2 delta_c, where the elastic energy (2/5) k_H d^2.5 equals the cohesive work
+/// (1/2) k_c d^2 (`stages::dem_setup::SNAP_IN_FACTOR`); the detector's limit sits above it.
+#[test]
+fn cohesive_snap_in_swings_to_25_16_of_the_resting_overlap() {
+    let it = Interaction {
+        restitution: 1.0,
+        static_friction: 0.2,
+        rolling_friction: 0.0,
+        cohesion_energy_density_j_m3: K,
+    };
+    let mats = MaterialTable::new(
+        vec![Material::snow_zhao2016(), Material::concrete()],
+        &[(0, 0, it), (0, 1, it), (1, 1, it)],
+    )
+    .unwrap();
+    let p = *mats.pair(0, 0);
+    let dc = delta_c(&p, 0.5 * R, 4.0);
+    let m = 30.0 * 4.0 / 3.0 * PI * R.powi(3);
+    let k_n = 0.5 * 4.0 * K * PI * 0.5 * R;
+    let dt = 2.0 * PI * (0.5 * m / k_n).sqrt() / 400.0;
+    let cfg = DemConfig {
+        dt_s: dt,
+        gravity_m_s2: [0.0; 3],
+        domain: Domain {
+            x_min: -1.0,
+            x_max: 1.0,
+            z_min: -1.0,
+            z_max: 1.0,
+            span_m: 0.011,
+        },
+        skin_m: 3e-4,
+        skin_horizon_steps: 0,
+        contact: ContactModelSpec {
+            cohesion_area: CohesionArea::EdemLinearV1,
+            ..Default::default()
+        },
+        blowup: BlowupLimits {
+            max_overlap_ratio: 0.9,
+            ke_window_steps: 0,
+            ..Default::default()
+        },
+        implicit_damping: true,
+    };
+    let mut w = World::new(cfg, mats, vec![], DemRng::new(1, 0)).unwrap();
+    w.add_particle([0.0, 0.005, 0.0], R, 0).unwrap();
+    w.add_particle([0.0, 0.005, 2.0 * R - 1e-3 * dc], R, 0)
+        .unwrap();
+    let mut peak: f64 = 0.0;
+    for _ in 0..2000 {
+        w.step().unwrap();
+        peak = peak.max(2.0 * R - (w.particles.pos[1][2] - w.particles.pos[0][2]).abs());
+    }
+    let want = 25.0 / 16.0 * dc;
+    println!(
+        "snap-in peak {:.4} R, (25/16) delta_c {:.4} R",
+        peak / R,
+        want / R
+    );
+    assert!((peak / want - 1.0).abs() < 0.02, "{peak} vs {want}");
+    assert!(peak / R < 25.0 / 16.0 * 0.2317 + 0.1);
 }

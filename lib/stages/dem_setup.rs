@@ -39,9 +39,16 @@ pub struct TimeStep {
 /// taken at the undeformed radius; at 0.3 R the contact radius is already 0.55 R.
 pub const MAX_RESTING_OVERLAP_RATIO: f64 = 0.3;
 
-/// Margin of the overlap detector above the deepest resting overlap: the default limit of a
-/// bed without cohesion, whose resting overlaps are near zero (`BlowupLimits::default`).
+/// Margin of the overlap detector above a cohesive contact's deepest excursion: the default
+/// limit of a bed without cohesion, whose resting overlaps are near zero
+/// (`BlowupLimits::default`).
 pub const OVERLAP_MARGIN_RATIO: f64 = 0.1;
+
+/// How far past its resting overlap delta_c a contact that snaps in from rest under linear
+/// cohesion alone swings, undamped: to where the elastic energy (2/5) k_H d^2.5 equals the
+/// cohesive work (1/2) k_c d^2, d = (5/4)^2 delta_c. A grain settling onto an EDEM-area bed
+/// (delta_c = 0.233 R) reached 0.333 R at step 4,825, past delta_c + 0.1 R.
+pub const SNAP_IN_FACTOR: f64 = 25.0 / 16.0;
 
 /// The resting overlaps of a scene's contact laws, relative to the smallest radius.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,10 +64,11 @@ impl RestingOverlap {
     pub fn max_ratio(&self) -> f64 {
         self.grain_ratio.max(self.wall_ratio)
     }
-    /// The overlap detector's limit: the deepest resting overlap plus the margin, never below
-    /// the default.
+    /// The overlap detector's limit: the snap-in swing of the deepest resting overlap plus the
+    /// margin, never below the default.
     pub fn overlap_limit(&self) -> f64 {
-        (self.max_ratio() + OVERLAP_MARGIN_RATIO).max(BlowupLimits::default().max_overlap_ratio)
+        (SNAP_IN_FACTOR * self.max_ratio() + OVERLAP_MARGIN_RATIO)
+            .max(BlowupLimits::default().max_overlap_ratio)
     }
 }
 

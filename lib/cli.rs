@@ -76,6 +76,12 @@ pub fn init_threads(threads: Option<usize>) -> Result<(), StageError> {
 pub fn finish(name: &str, r: Result<(), StageError>) -> ExitCode {
     match r {
         Ok(()) => ExitCode::SUCCESS,
+        // A signal or a step budget is a planned stop with its checkpoint written, not a
+        // failure: batch logs should not read it as one.
+        Err(e) if e.code == EXIT_SIGNAL => {
+            eprintln!("{name}: stopped: {}", e.message);
+            ExitCode::from(e.code)
+        }
         Err(e) => {
             eprintln!("{name}: error: {}", e.message);
             ExitCode::from(e.code)

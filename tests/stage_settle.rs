@@ -121,6 +121,10 @@ fn resume_equals_uninterrupted_and_threads_do_not_matter() {
     let a = case.dir.join("a/bed.h5");
     let (c, o) = case.settle(&a, &["--max-steps", "3000", "--threads", "2", "--quiet"]);
     assert_eq!(c, 75, "budget stop exits 75: {o}");
+    assert!(
+        o.contains("snowdrift-settle: stopped: step budget reached") && !o.contains("error:"),
+        "a planned stop is not reported as an error: {o}"
+    );
     // Interrupted at 1500 on 1 thread, resumed on 2 threads.
     let b = case.dir.join("b/bed.h5");
     let (c, o) = case.settle(&b, &["--max-steps", "1500", "--threads", "1", "--quiet"]);

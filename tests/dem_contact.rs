@@ -549,8 +549,10 @@ fn coupled_overlap_limit_is_the_hertz_impact_at_the_reference_wind() {
     println!("overlap/R at 2.9 m/s {at_2_9:.4}; at v_b = {v_b} m/s {hertz:.4}, limit {limit:.4}");
     assert!((at_2_9 - 0.1).abs() < 0.003, "{at_2_9}");
     assert_eq!(v_b, 24.0);
+    // Plus the cohesive snap-in swing of the scene's resting overlap, (25/16) x 0.0146 R.
+    let swing = snowdrift::stages::dem_setup::SNAP_IN_FACTOR * dt.resting.max_ratio();
     assert!(
-        (limit - 1.2 * hertz).abs() < 1e-12 && (limit - 0.66).abs() < 0.01,
+        (limit - 1.2 * hertz - swing).abs() < 1e-12 && (limit - 0.68).abs() < 0.01,
         "{limit}"
     );
 }

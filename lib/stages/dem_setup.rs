@@ -46,8 +46,7 @@ pub const OVERLAP_MARGIN_RATIO: f64 = 0.1;
 
 /// How far past its resting overlap delta_c a contact that snaps in from rest under linear
 /// cohesion alone swings, undamped: to where the elastic energy (2/5) k_H d^2.5 equals the
-/// cohesive work (1/2) k_c d^2, d = (5/4)^2 delta_c. A grain settling onto an EDEM-area bed
-/// (delta_c = 0.233 R) reached 0.333 R at step 4,825, past delta_c + 0.1 R.
+/// cohesive work (1/2) k_c d^2, d = (5/4)^2 delta_c.
 pub const SNAP_IN_FACTOR: f64 = 25.0 / 16.0;
 
 /// The resting overlaps of a scene's contact laws, relative to the smallest radius.
@@ -288,7 +287,8 @@ pub fn blowup_limits(s: &Scene, dt: &TimeStep) -> BlowupLimits {
 /// independent of R, so of coarse graining), with a margin of 1.2, never below the default
 /// 0.1 and at most 0.9. For Zhao et al.'s snow (E = 2.86e5 Pa, 30 kg/m^3) 0.1 is reached
 /// at 2.9 m/s: Case 1 (l = 2) stopped at t = 0.26 s on a parcel at 0.104 against the step's
-/// wall. At 24 m/s the limit is 0.66; a numerical blow-up grows past any of these.
+/// wall. At 24 m/s that is 0.66, plus the snap-in swing of the resting overlap (0.68 for the
+/// paper's Hertz area, 0.9 at most); a numerical blow-up grows past any of these.
 pub fn coupled_blowup_limits(s: &Scene, particle: &Material, dt: &TimeStep) -> BlowupLimits {
     let b = blowup_limits(s, dt);
     let d = diameters(s).mean_m;
@@ -296,8 +296,11 @@ pub fn coupled_blowup_limits(s: &Scene, particle: &Material, dt: &TimeStep) -> B
     let v = 0.1 * s.inlet.reference_speed_m_s;
     BlowupLimits {
         ke_floor_j: b.ke_floor_j.max(0.5 * m * v * v),
-        max_overlap_ratio: (1.2 * wall_impact_overlap_ratio(particle, s.inlet.reference_speed_m_s))
-            .clamp(b.max_overlap_ratio, 0.9),
+        // An impact into a cohesive contact goes deeper by the cohesion's own pull: the two
+        // excursions add.
+        max_overlap_ratio: (1.2 * wall_impact_overlap_ratio(particle, s.inlet.reference_speed_m_s)
+            + SNAP_IN_FACTOR * dt.resting.max_ratio())
+        .clamp(b.max_overlap_ratio, 0.9),
         ..b
     }
 }

@@ -1,6 +1,6 @@
 //! What every stage binary shares: exit codes, thread-pool set-up and error reporting.
 //!
-//! Exit codes (DESIGN §1): 0 done, 2 bad input, 3 numerical failure, 75 stopped by a signal after
+//! Exit codes (docs/design.md §1): 0 done, 2 bad input, 3 numerical failure, 75 stopped by a signal after
 //! writing a checkpoint (EX_TEMPFAIL, so a Slurm script can requeue).
 
 use std::fmt::Display;

@@ -3,7 +3,7 @@
 //! The library is split by physics; each module owns its state and exposes a small API.
 //! The stage executables in `bins/` are thin wrappers over it. Equation numbers `Eq. (n)` refer
 //! to Zhao et al. (2016), "CFD-DEM modeling of snowdrifts on stepped flat roofs", Wind and
-//! Structures 23(6); `DESIGN §n` to the project's design notes where the paper is ambiguous.
+//! Structures 23(6); `docs/design.md §n` to the project's design notes where the paper is ambiguous.
 
 pub mod calibration;
 pub mod cfd;

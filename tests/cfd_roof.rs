@@ -1,4 +1,4 @@
-//! The stepped roof without snow (DESIGN §4 rung 2): separation at the lower-roof leading edge,
+//! The stepped roof without snow (docs/design.md §4 rung 2): separation at the lower-roof leading edge,
 //! reattachment, the step vortex, and u/U0 over x/H = 1-2.5 at 0.05 H above the lower roof, for
 //! each turbulence option. Wind tunnel (Tsuchiya et al. 2002 via the paper's Fig. 13): u/U0 down
 //! to -0.4 there; OpenFOAM realizableKE on a similar mesh: about +0.1. Reported, not tuned.

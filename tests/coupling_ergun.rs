@@ -1,4 +1,4 @@
-//! Gidaspow's law against Ergun's pressure drop through a fixed bed (DESIGN §4 rung 3).
+//! Gidaspow's law against Ergun's pressure drop through a fixed bed (docs/design.md §4 rung 3).
 //!
 //! FCC beds of 3 mm spheres at alpha_F = 0.4, 0.5, 0.6 fill a slab of cells 2a wide (a the FCC
 //! cube edge, so the lattice is commensurate with the grid), at rest, in air with a uniform
@@ -165,7 +165,7 @@ fn gidaspow_reproduces_ergun() {
             (t_jit / e - 1.0).abs() < 0.02,
             "jittered total {t_jit} vs {e}"
         );
-        // the paper's single-particle law lets the wind through a packed bed (DESIGN §3)
+        // the paper's single-particle law lets the wind through a packed bed (docs/design.md §3)
         assert!(g_zhao < 0.5 * e);
     }
 }

@@ -1,6 +1,6 @@
 //! Single snow particle falling in still air with the paper's drag law (Eqs. 6-8), integrated in
 //! time through the whole coupling chain (void fraction -> interpolation -> forces), against the
-//! root of m g (1 - rho_F/rho_p) = F_drag(v) and the ~1.10 m/s of DESIGN §4 rung 3.
+//! root of m g (1 - rho_F/rho_p) = F_drag(v) and the ~1.10 m/s of docs/design.md §4 rung 3.
 
 mod common;
 
@@ -18,7 +18,7 @@ fn terminal_velocity_zhao2016() {
     let re = RHO_F * D * v_root / MU_F;
     println!(
         "terminal velocity: integrated {v_sim:.5} m/s, root of Eq. (8) {v_root:.5} m/s (Re = {re:.1}), \
-         DESIGN quote 1.10 m/s (deviation {:+.2} %)",
+         docs/design.md quotes 1.10 m/s (deviation {:+.2} %)",
         100.0 * (v_root / 1.10 - 1.0)
     );
     let _ = record(&Rung::new(
@@ -28,7 +28,7 @@ fn terminal_velocity_zhao2016() {
         v_sim,
         v_root,
         0.01 * v_root,
-        "root of Eq. (8) (DESIGN: about 1.10 m/s)",
+        "root of Eq. (8) (docs/design.md: about 1.10 m/s)",
     ));
     assert!(
         (v_sim / v_root - 1.0).abs() < 0.01,

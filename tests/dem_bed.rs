@@ -481,7 +481,7 @@ fn stability_analysis_figures() {
     );
     assert!((a.t_rayleigh_s / 7.906e-5 - 1.0).abs() < 1e-3);
     assert!(a.delta_rest_m > delta_c && a.delta_rest_m < 1.1 * delta_c);
-    // "Cohesion pulls the overlaps about 20 times deeper than gravity" (DESIGN §3).
+    // "Cohesion pulls the overlaps about 20 times deeper than gravity" (docs/design.md §3).
     assert!(a.delta_rest_m / a.delta_weight_m > 15.0);
     // Without cohesion the limit is far larger (set by T_R, not by cohesive damping).
     let nc = analyse(&StabilityParams {

@@ -1,4 +1,4 @@
-//! Contact-law tests against analytical values (DESIGN §4, rung 1). Each test states its time
+//! Contact-law tests against analytical values (docs/design.md §4, rung 1). Each test states its time
 //! step in steps per Hertz contact duration (>= 50).
 
 use snowdrift::dem::contact::ContactModelSpec;

@@ -1,5 +1,5 @@
 //! snowdrift-profile end to end on synthetic checkpoints written through the library (the
-//! schema of DESIGN §5): flat bed, wedge, a run directory with air, and bad inputs.
+//! schema of docs/design.md §5): flat bed, wedge, a run directory with air, and bad inputs.
 
 use snowdrift::checkpoint::{
     save_dem, write_f64, write_u64, write_v3, CheckpointReader, CheckpointWriter, Clock,

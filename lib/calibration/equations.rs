@@ -4,7 +4,7 @@ use super::CalibrationError;
 use std::f64::consts::PI;
 
 /// Mean particle volume V_p for diameters d ~ N(mean, sd^2): (pi/6) E[d^3] =
-/// (pi/6)(mu^3 + 3 mu sigma^2). The 3-sigma truncation of DESIGN §3 changes E[d^3] by less than
+/// (pi/6)(mu^3 + 3 mu sigma^2). The 3-sigma truncation of docs/design.md §3 changes E[d^3] by less than
 /// 1e-6 relative for sigma/mu = 0.05/3, so it is left out.
 pub fn particle_volume_mean(d_mean_m: f64, d_sd_m: f64) -> f64 {
     PI / 6.0 * (d_mean_m.powi(3) + 3.0 * d_mean_m * d_sd_m * d_sd_m)

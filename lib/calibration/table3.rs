@@ -2,7 +2,7 @@
 //! and where they do not agree with each other or with Eqs. (25)-(30).
 //!
 //! Inputs: data/reference/zhao2016_cases.csv (Tables 3 and 4 as printed), the slab geometry of
-//! DESIGN §3 (L = 2.7 m, W = 11 mm) and the simulated times of
+//! docs/design.md §3 (L = 2.7 m, W = 11 mm) and the simulated times of
 //! cases 3 and 4 from the caption of Fig. 11 ("Case 3 (t=19.8s)", "Case 4 (t=100s)"; cases 1
 //! and 2 use their stable time t0).
 //!

@@ -7,7 +7,7 @@ pub struct AtmosphericInlet {
     /// Reference speed v_b [m/s] at height z_b.
     pub v_b: f64,
     /// Reference height z_b [m] (not stated in the paper; 10 m is the meteorological
-    /// convention, DESIGN §3).
+    /// convention, docs/design.md §3).
     pub z_b: f64,
     /// Power-law exponent alpha (0.16 after Davenport 1965).
     pub alpha: f64,

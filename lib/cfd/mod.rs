@@ -1,4 +1,4 @@
-//! The air phase (Sect. 2.1, Eqs. 1-4; DESIGN §3 "Air"): 2D incompressible RANS, finite volume on
+//! The air phase (Sect. 2.1, Eqs. 1-4; docs/design.md §3 "Air"): 2D incompressible RANS, finite volume on
 //! the non-uniform tensor grid `crate::mesh::Grid`, staggered (MAC) velocities.
 //!
 //! Layout (see `state`): `u[i + (nx+1)*k]` on x-faces, `w[i + nx*k]` on z-faces (k in 0..=nz),
@@ -24,7 +24,7 @@
 //!   "laminar"); log-law wall functions on every wall (`turbulence::wall`).
 //! - Momentum source (coupling, Eq. (5)): `FlowState::source`, force per unit cell volume
 //!   e - beta*u [N/m^3] on each velocity face; beta is implicit.
-//! - Gravity is absorbed into the pressure (DESIGN §3); the -2/3 k part of the Reynolds stress too.
+//! - Gravity is absorbed into the pressure (docs/design.md §3); the -2/3 k part of the Reynolds stress too.
 
 pub mod api;
 pub mod bc;

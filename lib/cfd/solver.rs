@@ -10,7 +10,7 @@ use super::state::FlowState;
 use super::turbulence::Turbulence;
 use crate::mesh::Grid;
 
-/// Air properties (DESIGN §3: rho 1.225 kg/m^3, mu 1.79e-5 Pa s).
+/// Air properties (docs/design.md §3: rho 1.225 kg/m^3, mu 1.79e-5 Pa s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fluid {
     /// Density [kg/m^3].

@@ -1,4 +1,4 @@
-//! HDF5 checkpoints (DESIGN §5, schema version 1): root attributes naming the format, the stage,
+//! HDF5 checkpoints (docs/design.md §5, schema version 1): root attributes naming the format, the stage,
 //! the producer and the scene; one group per stateful component; `units` on every dataset.
 //!
 //! Files are written as `name.tmp` in the target folder and renamed on success, so a crash never

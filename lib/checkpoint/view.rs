@@ -1,4 +1,4 @@
-//! What a scene viewer reads from a snapshot (DESIGN §5: "write an XDMF sidecar so ParaView reads
+//! What a scene viewer reads from a snapshot (docs/design.md §5: "write an XDMF sidecar so ParaView reads
 //! them"): a `/view` group whose datasets have exactly the shapes the sidecar states, and the
 //! sidecar `snap-<n>.xmf` itself, holding two grids: the air on the 2D mesh (the mesh stage's
 //! [`crate::mesh::write_xdmf`], reused, plus the cell-centred air velocity and the time) and the

@@ -271,7 +271,7 @@ impl MomentumExchange {
     }
 }
 
-/// Time average of the face sources over the DEM sub-steps of one CFD step (sub-cycling, DESIGN
+/// Time average of the face sources over the DEM sub-steps of one CFD step (sub-cycling, docs/design.md
 /// §3: one CFD step per n DEM steps). The air is frozen during the sub-steps, so the average of
 /// S_e - B u is the average of the drag reactions: the momentum the particles took over the CFD
 /// step is what the air receives, to round-off (test `coupling_exchange`).

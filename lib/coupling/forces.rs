@@ -1,4 +1,4 @@
-//! Fluid forces on each particle: drag, pressure-gradient force and buoyancy (DESIGN §3).
+//! Fluid forces on each particle: drag, pressure-gradient force and buoyancy (docs/design.md §3).
 //!
 //! The air solver puts gravity into the pressure: it solves Eq. (3) with p' = p - rho_F g.r, so
 //! -alpha_F grad p + alpha_F rho_F g = -alpha_F grad p'. The force of the pressure on a particle is

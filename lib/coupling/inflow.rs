@@ -3,7 +3,7 @@
 //!
 //! The number per step comes from a carried fraction: carry += n_t dt, insert floor(carry),
 //! carry -= that, so the count after time T is floor(n_t T) up to the round-off of the carry
-//! (within one particle). Diameters d ~ N(3 mm, 0.05 mm) truncated at 3 sigma (DESIGN §3), drawn by
+//! (within one particle). Diameters d ~ N(3 mm, 0.05 mm) truncated at 3 sigma (docs/design.md §3), drawn by
 //! rejection. Positions are uniform in the box shrunk by the radius, and a candidate that overlaps a
 //! particle already placed in the same event is redrawn (spanwise periodic distance when
 //! `y_period_m` is set). A particle that cannot be placed within `max_attempts` draws is deferred

@@ -25,7 +25,7 @@ pub enum Edge {
     Hold,
 }
 
-/// Edge rules per boundary (DESIGN §3: inlet velocity, outlet outflow, ground no-slip, top
+/// Edge rules per boundary (docs/design.md §3: inlet velocity, outlet outflow, ground no-slip, top
 /// symmetry; buildings no-slip).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct EdgeRules {

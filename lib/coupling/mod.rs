@@ -1,4 +1,4 @@
-//! CFD-DEM coupling (Sect. 2.3 and 3.6 of Zhao et al. 2016; DESIGN §3 "Coupling").
+//! CFD-DEM coupling (Sect. 2.3 and 3.6 of Zhao et al. 2016; docs/design.md §3 "Coupling").
 //!
 //! The module works on plain slices so that it does not depend on the DEM or the air solver:
 //! particle arrays (structure of arrays: x, z, radius, velocity) and the staggered MAC fields on a
@@ -14,7 +14,7 @@
 //!    explicit part and an implicit coefficient; with sub-cycling, [`SubcycleAverage`] averages it
 //!    over the DEM sub-steps of one CFD step so that the momentum balance holds over the step.
 //!
-//! Momentum bookkeeping (DESIGN §3): the air solver is expected to solve Eq. (3) with the modified
+//! Momentum bookkeeping (docs/design.md §3): the air solver is expected to solve Eq. (3) with the modified
 //! pressure p' = p - rho_F g.r (gravity in the pressure) and the term -alpha_F grad p'. The particles
 //! then receive drag + (-V_p grad p') + buoyancy (-rho_F V_p g), and the air receives -drag only.
 //! If the air solver used -grad p' instead (no alpha_F), the particles must not get -V_p grad p'.

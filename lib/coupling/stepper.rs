@@ -29,7 +29,7 @@ use crate::mesh::Grid;
 #[derive(Clone, Debug, PartialEq)]
 pub struct CouplingConfig {
     pub void_fraction: VoidFractionModel,
-    /// Floor of alpha_F (DESIGN §3, default 0.3).
+    /// Floor of alpha_F (docs/design.md §3, default 0.3).
     pub alpha_min: f64,
     pub drag: DragModel,
     pub linearisation: Linearisation,
@@ -59,7 +59,7 @@ impl Default for CouplingConfig {
 
 impl CouplingConfig {
     /// The configuration from the scene's model names (each error lists the valid names) and
-    /// the alpha_F floor; the rest at its defaults (air of DESIGN §3, g = 9.81 m/s^2 downward).
+    /// the alpha_F floor; the rest at its defaults (air of docs/design.md §3, g = 9.81 m/s^2 downward).
     pub fn from_names(
         void_fraction: &str,
         drag: &str,

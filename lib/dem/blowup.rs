@@ -1,5 +1,5 @@
 //! Blow-up detection: a failing step is reported with the step, the quantity and its value,
-//! never as a silent NaN (DESIGN §3, "Time step").
+//! never as a silent NaN (docs/design.md §3, "Time step").
 
 use super::particles::Particles;
 

@@ -1,4 +1,4 @@
-//! The force kernel, two passes over the particles in fixed chunks (DESIGN §3):
+//! The force kernel, two passes over the particles in fixed chunks (docs/design.md §3):
 //! 1. owner pass: each particle evaluates the pairs it owns (partners with a larger id) in
 //!    partner-id order, sums their force and torque on itself, and stores the reaction on the
 //!    partner in the pair's own slot;

@@ -33,7 +33,7 @@ use super::walls::{Domain, Wall};
 
 /// Rayleigh time step T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) [s] (EDEM user guide), with
 /// R the smallest radius. For the paper's snow (G = E/(2(1+nu)) = 0.114 MPa) this is 8.32e-5 s at
-/// R = 1.5 mm (the mean radius, the figure DESIGN §3 quotes) and 7.90e-5 s at the truncated
+/// R = 1.5 mm (the mean radius, the figure docs/design.md §3 quotes) and 7.90e-5 s at the truncated
 /// minimum R = 1.425 mm.
 pub fn rayleigh_time_step(r_min_m: f64, density_kg_m3: f64, shear_modulus_pa: f64, nu: f64) -> f64 {
     std::f64::consts::PI * r_min_m * (density_kg_m3 / shear_modulus_pa).sqrt()

@@ -20,7 +20,7 @@ impl Material {
             poisson_ratio: 0.25,
         }
     }
-    /// Concrete walls: textbook values (the paper gives none; DESIGN §3).
+    /// Concrete walls: textbook values (the paper gives none; docs/design.md §3).
     pub fn concrete() -> Self {
         Material {
             name: "concrete".into(),

@@ -1,4 +1,4 @@
-//! The discrete element method for the snow particles (Sect. 2.2, 2.4; DESIGN §3 "DEM contact").
+//! The discrete element method for the snow particles (Sect. 2.2, 2.4; docs/design.md §3 "DEM contact").
 //!
 //! Typical use by a stage (all inputs are plain structs, filled by the scene parser):
 //!

@@ -4,7 +4,7 @@
 //! side, sorted by owner id. The force kernel sums a particle's "a" contacts in partner-id
 //! order, its "b" contacts in owner-id order, and adds the two partial sums: an order fixed by
 //! ids alone, so the result does not depend on the thread count, on the list's build time or
-//! on the particles' array order (DESIGN §3, HELPER rules).
+//! on the particles' array order (docs/design.md §3, HELPER rules).
 //!
 //! At each rebuild the particles are permuted into cell order (x-major, the roofs are long in
 //! x) for memory locality; ids stay. The rebuild also marks, per particle, the walls it can

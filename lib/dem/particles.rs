@@ -132,7 +132,7 @@ pub struct PermuteScratch {
 }
 
 /// Particle diameter distribution d ~ N(mean, std) truncated at `trunc_sigmas` standard
-/// deviations by rejection (Sect. 3.1: mean 3 mm, std 0.05 mm; truncation at 3 sigma, DESIGN §3).
+/// deviations by rejection (Sect. 3.1: mean 3 mm, std 0.05 mm; truncation at 3 sigma, docs/design.md §3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DiameterDistribution {
     pub mean_m: f64,

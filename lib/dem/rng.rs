@@ -1,5 +1,5 @@
 //! The seeded generator of the DEM stage (particle sizes, lattice jitter) with an exactly
-//! exportable state, so a checkpoint restores the stream bit for bit (DESIGN §5, `/rng`).
+//! exportable state, so a checkpoint restores the stream bit for bit (docs/design.md §5, `/rng`).
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

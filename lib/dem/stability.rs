@@ -1,4 +1,4 @@
-//! The stable time step of the DEM integrator with cohesion (DESIGN §3, "Time step").
+//! The stable time step of the DEM integrator with cohesion (docs/design.md §3, "Time step").
 //!
 //! Analysis. Velocity Verlet (kick-drift-kick, forces from half-step velocities) applied to one
 //! mode x'' = -w^2 x - g x' gives, per step h, the map v' = (1 - g h) v - w^2 h x, x' = x + h v'

@@ -1,5 +1,5 @@
 //! Export and import of the complete DEM state as plain arrays (for the HDF5 checkpoint,
-//! DESIGN §5): particles (including the contact forces the next half-kick uses), pair and wall
+//! docs/design.md §5): particles (including the contact forces the next half-kick uses), pair and wall
 //! contact history keyed by ids, RNG, clock, removed count and the blow-up monitor.
 //! Contract: run 2N == run N, export, import, run N, bit for bit, on any thread count.
 

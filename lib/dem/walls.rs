@@ -1,5 +1,5 @@
 //! Fixed walls: the ground plane and axis-aligned building blocks (boxes in x-z extruded through
-//! the periodic span), plus the domain box outside which particles are removed (DESIGN §3,
+//! the periodic span), plus the domain box outside which particles are removed (docs/design.md §3,
 //! "Boundaries"). Walls are rigid, fixed and of infinite radius and mass: a particle-wall contact
 //! uses R* = r_i, m* = m_i with the wall's material (concrete by default).
 
@@ -137,7 +137,7 @@ impl Domain {
 }
 
 /// The stepped-roof scene's walls: ground z = 0, a lower block [x_low0, x_step] x [0, h_low] and
-/// a higher block [x_step, x_high1] x [0, h_high] (DESIGN §3 geometry), all of `material`.
+/// a higher block [x_step, x_high1] x [0, h_high] (docs/design.md §3 geometry), all of `material`.
 pub fn stepped_roof(
     x_low0: f64,
     x_step: f64,

@@ -2,7 +2,7 @@
 //!
 //! Cells are indexed `c = i + nx * k` (i along x, k along z). Face coordinates are stored, cell
 //! centres and widths are derived. The spanwise (y) depth of the slab is `span_m`; a cell's volume
-//! is `dx * dz * span_m` (DESIGN §3, "DEM slab").
+//! is `dx * dz * span_m` (docs/design.md §3, "DEM slab").
 
 /// Which side of the domain a boundary face lies on, or a solid (building) wall.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

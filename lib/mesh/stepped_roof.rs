@@ -1,4 +1,4 @@
-//! The stepped flat roof scene: the graded grid with the building masked solid (DESIGN §3).
+//! The stepped flat roof scene: the graded grid with the building masked solid (docs/design.md §3).
 
 use super::grading::{max_adjacent_ratio, Grading};
 use super::Grid;

@@ -3,7 +3,7 @@
 //! Measure 1 (volume): the particle volume in each bin column — each resting particle's volume
 //! shared between bins by the exact slice of the sphere in the bin — divided by (bin width * W)
 //! and by the bed's settled solid fraction phi, so that the initial bed gives s = h0 when phi is
-//! measured on it (DESIGN §3, "Depth profile").
+//! measured on it (docs/design.md §3, "Depth profile").
 //! Measure 2 (surface): the top-surface height. Each bin is cut into sub-columns about one mean
 //! particle diameter wide; in each, the top is the highest particle top (z + r) of the resting
 //! particles whose centre lies in it (the roof, 0, if none); the bin's surface height is the
@@ -26,7 +26,7 @@ pub struct RoofStrip {
     pub z_roof_m: f64,
     /// Slab width W (spanwise periodic).
     pub span_m: f64,
-    /// Length scale H for x/H (lower roof height, DESIGN §3).
+    /// Length scale H for x/H (lower roof height, docs/design.md §3).
     pub h_m: f64,
 }
 

@@ -1,4 +1,4 @@
-//! Snow depth on the lower roof from particles at rest on the bed (Sect. 4.4, DESIGN §3 "Depth
+//! Snow depth on the lower roof from particles at rest on the bed (Sect. 4.4, docs/design.md §3 "Depth
 //! profile"), its metrics (peak, erosion at the step, evolution, stable state; Sect. 3.5
 //! principle 1), the roof snow load, and the ASCE 7 / EN 1991-1-3 code shapes for the same roof.
 //!

@@ -120,7 +120,7 @@ impl ProfileConfig {
         self.stable_measure = rule.measure;
     }
 
-    /// The project's Case 1 roof (DESIGN §3): windward wall 8 m from the inlet, lower roof
+    /// The project's Case 1 roof (docs/design.md §3): windward wall 8 m from the inlet, lower roof
     /// 2.7 m at 0.9 m, step 0.9 m to a 1.8 m upper roof, slab 11 mm, h0 0.1 m. Code shapes for a
     /// ground load of 1.0 kN/m^2 (our choice; the paper gives none), ASCE 7-16 and EN 1991-1-3.
     pub fn zhao2016_case1() -> Self {

@@ -1,6 +1,6 @@
 //! Which particles count as "resting on the bed".
 //!
-//! Rule (DESIGN §3 "Depth profile"; the paper says only "at rest"): a particle rests on the bed
+//! Rule (docs/design.md §3 "Depth profile"; the paper says only "at rest"): a particle rests on the bed
 //! if (1) its speed is below `max_speed_m_per_s` (if speeds are given), and (2) it is connected
 //! to the lower roof through a chain of contacts between such slow particles, the chain starting
 //! at a particle that touches the roof surface (bottom within `gap_fraction * r` of z_roof)

@@ -40,7 +40,7 @@ pub struct Meta {
 }
 
 /// The stepped flat roof in the x-z plane (x downwind from the inlet, z up from the ground), after
-/// DESIGN §3: lower roof windward, higher roof right behind it. All lengths in metres.
+/// docs/design.md §3: lower roof windward, higher roof right behind it. All lengths in metres.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Geometry {
@@ -48,15 +48,15 @@ pub struct Geometry {
     pub domain_length_m: f64,
     /// Domain height [m] (paper Sect. 4.2: 10 m).
     pub domain_height_m: f64,
-    /// Distance from the inlet to the lower roof's windward wall [m] (DESIGN §3: 8 m).
+    /// Distance from the inlet to the lower roof's windward wall [m] (docs/design.md §3: 8 m).
     pub lower_roof_x_m: f64,
     /// Height of the lower roof H [m] (paper: H = 0.9 m).
     pub lower_roof_height_m: f64,
-    /// Length of the lower roof along the wind [m] (DESIGN §3: 3H).
+    /// Length of the lower roof along the wind [m] (docs/design.md §3: 3H).
     pub lower_roof_length_m: f64,
-    /// Height of the higher roof [m] (DESIGN §3: 2H, a step of H).
+    /// Height of the higher roof [m] (docs/design.md §3: 2H, a step of H).
     pub higher_roof_height_m: f64,
-    /// Length of the higher roof along the wind [m] (DESIGN §3: 2H).
+    /// Length of the higher roof along the wind [m] (docs/design.md §3: 2H).
     pub higher_roof_length_m: f64,
     /// Spanwise width W of the periodic DEM slab [m]; CFD cell volume is dx*dz*W. Default 11 mm:
     /// 2.7 m x 0.1 m x 11 mm at solid fraction 0.6 holds about Table 3's n0 = 126,920 particles.
@@ -106,7 +106,7 @@ pub struct Particles {
     /// Standard deviation of the diameter [m]. Default 0.05 mm (paper Sect. 3.1, "0.05").
     #[serde(default = "d::diameter_std_m")]
     pub diameter_std_m: f64,
-    /// Truncation of the normal distribution in standard deviations [-]. Default 3 (DESIGN §3).
+    /// Truncation of the normal distribution in standard deviations [-]. Default 3 (docs/design.md §3).
     #[serde(default = "d::truncation_sigma")]
     pub truncation_sigma: f64,
     /// Seed of every random stream of the run (insertion, diameters, dispersion).
@@ -117,10 +117,10 @@ pub struct Particles {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Air {
-    /// Air density [kg/m^3]. Default 1.225, ISA sea level (DESIGN §3).
+    /// Air density [kg/m^3]. Default 1.225, ISA sea level (docs/design.md §3).
     #[serde(default = "d::air_density")]
     pub density_kg_m3: f64,
-    /// Dynamic viscosity [Pa s]. Default 1.79e-5 (DESIGN §3).
+    /// Dynamic viscosity [Pa s]. Default 1.79e-5 (docs/design.md §3).
     #[serde(default = "d::air_viscosity")]
     pub viscosity_pa_s: f64,
     /// Turbulence model by name. Default realizable k-epsilon, the paper's Table 2.
@@ -139,7 +139,7 @@ pub struct Inlet {
     #[serde(default = "d::reference_speed")]
     pub reference_speed_m_s: f64,
     /// z_b, the reference height [m]. Default 10 m, the meteorological convention; the paper does
-    /// not state it (DESIGN §3).
+    /// not state it (docs/design.md §3).
     #[serde(default = "d::reference_height")]
     pub reference_height_m: f64,
     /// alpha, the power-law exponent [-]. Default 0.16 (Davenport 1965, Table 2).
@@ -151,10 +151,10 @@ pub struct Inlet {
 #[serde(deny_unknown_fields)]
 pub struct Dem {
     /// Time step as a fraction of the Rayleigh step [-]. Absent: the stage chooses the largest step
-    /// that the cohesive contact law keeps stable (DESIGN §3, "Time step").
+    /// that the cohesive contact law keeps stable (docs/design.md §3, "Time step").
     #[serde(default)]
     pub dt_fraction: Option<f64>,
-    /// Contact law by name. Default Hertz-Mindlin with restitution damping (DESIGN §3).
+    /// Contact law by name. Default Hertz-Mindlin with restitution damping (docs/design.md §3).
     #[serde(default = "d::contact")]
     pub contact: String,
     /// Cohesion model by name. Default linear cohesion F = K A, Eq. (23).
@@ -194,7 +194,7 @@ pub struct Dem {
     #[serde(default = "d::rolling")]
     pub rolling: String,
     /// Clip the attractive end of the damped normal force [-]. Default false: the realised
-    /// restitution then equals the input (DESIGN §3).
+    /// restitution then equals the input (docs/design.md §3).
     #[serde(default)]
     pub clip_attractive: bool,
     /// Verlet skin as a fraction of the mean diameter [-]. Default 0.2: rebuilds every few hundred

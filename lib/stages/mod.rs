@@ -1,6 +1,6 @@
 //! Stage drivers: what each executable in `bins/` does between parsing its arguments and exiting.
 //! They compose the physics modules; the binaries stay thin, and every failure is a
-//! [`crate::cli::StageError`] with the exit code of DESIGN §1.
+//! [`crate::cli::StageError`] with the exit code of docs/design.md §1.
 
 pub mod air;
 pub mod calibrate;

@@ -82,7 +82,7 @@ pub fn input_files(input: &Path) -> Result<Vec<PathBuf>, StageError> {
 /// The scene's lower roof, `[profile]` keys and input mode mapped onto the profile pipeline.
 ///
 /// h0 is `settle.initial_depth_m` for input modes 1 and 2 and phi is then taken from the first
-/// snapshot so that its s equals h0 (DESIGN §3). Mode 3 has no initial bed: h0 = 0, phi is the
+/// snapshot so that its s equals h0 (docs/design.md §3). Mode 3 has no initial bed: h0 = 0, phi is the
 /// solid fraction Table 3's n0 implies for a settled bed (calibration::table3), and S_d is set by
 /// [`run`] to the mean final depth over the roof (our choice; the paper does not say what S_d is
 /// for cases 3 and 4).

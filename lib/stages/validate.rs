@@ -1,4 +1,4 @@
-//! The validation stage (`snowdrift-validate`): the criteria of `make validate` (issue 6, DESIGN
+//! The validation stage (`snowdrift-validate`): the criteria of `make validate` (issue 6, docs/design.md
 //! §4 rung 4) applied to the outputs of the profile stage and the run's diagnostics, and the
 //! report (validation/report.md) with the pictures and the verification ladder.
 //!

@@ -1,4 +1,4 @@
-//! The verification ladder (DESIGN §4) as the tests measured it: each rung's test records its
+//! The verification ladder (docs/design.md §4) as the tests measured it: each rung's test records its
 //! figure (measured, reference, tolerance) in `out/ladder/`, and the validation report lists them,
 //! so the report shows the accuracy of every physics term beside the case it validates.
 
@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 /// One measured figure of a verification test.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Rung {
-    /// 1 DEM, 2 air, 3 coupling (DESIGN §4).
+    /// 1 DEM, 2 air, 3 coupling (docs/design.md §4).
     pub rung: u8,
     /// The test that measured it (`file::function`).
     pub test: String,

@@ -1,4 +1,4 @@
-//! Validation of a finished run against what the paper reports (issue 6, DESIGN §4 rung 4): the
+//! Validation of a finished run against what the paper reports (issue 6, docs/design.md §4 rung 4): the
 //! criteria file, the verdicts, the report, and the verification ladder the tests record.
 
 pub mod criteria;

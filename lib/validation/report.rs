@@ -141,7 +141,7 @@ pub fn render(
     for a in &f.appendices {
         let _ = writeln!(s, "\n{}", a.trim_end());
     }
-    let _ = writeln!(s, "\n## Verification ladder (DESIGN §4)\n");
+    let _ = writeln!(s, "\n## Verification ladder (docs/design.md §4)\n");
     if ladder.is_empty() {
         let _ = writeln!(
             s,

@@ -1,5 +1,5 @@
 //! Grid builders shared by the air-solver tests: geometric grading between given faces and the
-//! stepped roof of DESIGN §3 built from them (independent of the mesh stage, so the solver tests
+//! stepped roof of docs/design.md §3 built from them (independent of the mesh stage, so the solver tests
 //! do not move when the production mesh generator changes).
 #![allow(dead_code)]
 
@@ -55,7 +55,7 @@ pub fn join(parts: &[Vec<f64>]) -> Vec<f64> {
     out
 }
 
-/// The stepped roof (DESIGN §3): lower roof 0.9 m high, 2.7 m long, windward wall at x = 8 m;
+/// The stepped roof (docs/design.md §3): lower roof 0.9 m high, 2.7 m long, windward wall at x = 8 m;
 /// higher roof 1.8 m high, 1.8 m long; domain 31 m x 10 m; min cell `h0` at the walls.
 pub fn stepped_roof(scale: f64, h0: f64) -> Grid {
     let n = |c: f64| ((c * scale).round() as usize).max(4);

@@ -1,6 +1,6 @@
 """Generate a test bed for run.py: a loose jittered lattice of snow particles
 above one roof block, plus the matching params JSON (Table 1 of Zhao et al. 2016,
-materials of DESIGN section 3).
+materials of docs/design.md §3).
 
     python3 make_bed.py --n 2000 --roof-length 0.2 --out-dir DIR [--cohesion] [--dt-fraction 0.075]
 
@@ -26,7 +26,7 @@ NU_P = 0.25
 
 
 def rayleigh_step_s(r_min_m, rho, e_pa, nu):
-    """T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (EDEM/LIGGGHTS form, DESIGN section 3)."""
+    """T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (EDEM/LIGGGHTS form, docs/design.md §3)."""
     g = e_pa / (2.0 * (1.0 + nu))
     return math.pi * r_min_m * math.sqrt(rho / g) / (0.1631 * nu + 0.8766)
 
@@ -35,7 +35,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--roof-length", type=float, default=0.2, help="m")
-    ap.add_argument("--roof-height", type=float, default=0.9, help="m (H of DESIGN section 3)")
+    ap.add_argument("--roof-height", type=float, default=0.9, help="m (H of docs/design.md §3)")
     ap.add_argument("--span", type=float, default=0.011, help="m")
     ap.add_argument("--cohesion", action="store_true")
     ap.add_argument("--dt-fraction", type=float, default=0.075, help="dt / T_R")

@@ -16,7 +16,7 @@ Inputs
       settle_check_every (steps, default 2000), mesh_segment_m (default 0.02:
       the wall faces are cut into x-segments no longer than this).
 
-Model written (the LIGGGHTS equivalent of DESIGN section 3; what differs is listed
+Model written (the LIGGGHTS equivalent of docs/design.md §3; what differs is listed
 in "notes" of the output):
   pair_style gran model hertz tangential history [cohesion sjkr] rolling_friction cdt,
   the same for fix wall/gran on one STL mesh (ground plane + box faces),
@@ -80,7 +80,7 @@ def read_particles(path):
 
 
 def rayleigh_step_s(r_min, rho, e_pa, nu):
-    """T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (DESIGN section 3)."""
+    """T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (docs/design.md §3)."""
     g = e_pa / (2.0 * (1.0 + nu))
     return math.pi * r_min * math.sqrt(rho / g) / (0.1631 * nu + 0.8766)
 
@@ -324,7 +324,7 @@ def main():
     if prm.get("cohesion"):
         notes.append(
             "cohesion sjkr: F = K * A with A the geometric intersection disc of the two spheres "
-            "(about pi R delta for equal spheres, twice the Hertz area pi R* delta of DESIGN section 3); "
+            "(about pi R delta for equal spheres, twice the Hertz area pi R* delta of docs/design.md §3); "
             "it is added to F_n before the Coulomb cap sees it"
         )
     notes.append(

@@ -1,5 +1,5 @@
 """OpenFOAM v1912 case dictionaries for the stepped-roof precursor (Table 2 of
-Zhao et al. 2016; DESIGN section 3): inlet profiles, boundary conditions,
+Zhao et al. 2016; docs/design.md §3): inlet profiles, boundary conditions,
 simpleFoam schemes and solver controls."""
 
 from __future__ import annotations

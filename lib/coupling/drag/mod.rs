@@ -20,7 +20,7 @@ pub use schiller_naumann::{cd_zhao2016, SchillerNaumann};
 
 use crate::coupling::error::CouplingError;
 
-/// Air properties (DESIGN §3: rho 1.225 kg/m^3, mu 1.79e-5 Pa s).
+/// Air properties (docs/design.md §3: rho 1.225 kg/m^3, mu 1.79e-5 Pa s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FluidProps {
     /// Density rho_F [kg/m^3].

@@ -3,14 +3,14 @@
 //! A scheme gives each particle a small fixed set of (cell, weight) pairs whose weights sum to 1
 //! (to round-off), plus an optional conservative smoothing of cell fields. The same weights (and the
 //! same smoothing) carry the drag back to the air in [`crate::coupling::exchange`], so volume and
-//! momentum are booked with one kernel (DESIGN §3 "Coupling").
+//! momentum are booked with one kernel (docs/design.md §3 "Coupling").
 //!
 //! Schemes, by name: `"divided"` (default; the sphere volume split among the cells its x-z
 //! footprint overlaps, see [`divided`]) and `"diffused"` (the divided field smoothed by a
 //! conservative diffusion of length scale sigma, see [`diffused`]).
 //!
 //! The spanwise coordinate y does not enter: the slab is spanwise periodic and one CFD cell spans
-//! the whole width W (cell volume dx dz W, DESIGN §3 "DEM slab").
+//! the whole width W (cell volume dx dz W, docs/design.md §3 "DEM slab").
 
 pub mod diffused;
 pub mod divided;
@@ -25,7 +25,7 @@ use rayon::prelude::*;
 /// Most cells one particle may touch: 3 along x times 3 along z.
 pub const MAX_SLOTS: usize = 9;
 
-/// Default floor of alpha_F (DESIGN §3: alpha_min a scene key, default 0.3).
+/// Default floor of alpha_F (docs/design.md §3: alpha_min a scene key, default 0.3).
 pub const DEFAULT_ALPHA_MIN: f64 = 0.3;
 
 /// How a particle's weights were obtained; explicit so that lost volume is counted, never silent.

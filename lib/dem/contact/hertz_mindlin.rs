@@ -1,5 +1,5 @@
 //! Hertz-Mindlin with restitution-based damping (EDEM "Hertz-Mindlin (no slip)", LIGGGHTS
-//! `normal hertz` + `tangential history`), DESIGN §3.
+//! `normal hertz` + `tangential history`), docs/design.md §3.
 //!
 //! Formula: F_n = (4/3) E* sqrt(R*) delta^1.5 - c_n v_n (Eqs. (15), (19)), c_n = -2 sqrt(5/6)
 //! beta sqrt(S_n m*); F_t = -S_t xi - c_t v_t, |F_t| <= mu_s F_cap (Eqs. (17), (20)); then the
@@ -79,10 +79,10 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
         let s_n = 2.0 * p.e_star * sqrt_rd;
         let s_t = 8.0 * p.g_star * sqrt_rd;
         // Hertz: F = (4/3) E* sqrt(R*) delta^1.5 = (2/3) S_n delta (standard form; the paper's
-        // Eq. (19) carries sqrt(2R*), a typo, DESIGN §3).
+        // Eq. (19) carries sqrt(2R*), a typo, docs/design.md §3).
         let f_el = (2.0 / 3.0) * s_n * delta;
         // Damping F_d = -2 sqrt(5/6) beta sqrt(S m*) v (beta <= 0), replacing the paper's
-        // critical-damping Eqs. (21-22), which contradict e = 0.01 of Table 1 (DESIGN §3).
+        // critical-damping Eqs. (21-22), which contradict e = 0.01 of Table 1 (docs/design.md §3).
         let gamma_n = -TWO_SQRT_5_6 * p.beta * (s_n * c.m_star).sqrt();
         let gamma_t = gamma_n * p.damp_t_over_n;
         let v_n = dot(c.v_rel, n);

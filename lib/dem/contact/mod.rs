@@ -1,4 +1,4 @@
-//! Contact laws (Sect. 2.4, DESIGN §3 "DEM contact"). A law is a type behind [`ContactLaw`]; the
+//! Contact laws (Sect. 2.4, docs/design.md §3 "DEM contact"). A law is a type behind [`ContactLaw`]; the
 //! world picks one by name once and runs a monomorphised force kernel for it.
 //!
 //! Conventions for one contact between particle i and a partner j (a particle or a wall):

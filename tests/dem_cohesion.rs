@@ -2,6 +2,8 @@
 //! the linear cohesion F = K A acts through. Each figure is computed by hand from the formulas
 //! in `lib/dem/contact/cohesion.rs` and `hertz_mindlin.rs` (Table 1 snow, K = 11,000 J/m^3).
 
+mod common;
+
 use std::f64::consts::PI;
 
 use snowdrift::dem::contact::{
@@ -11,8 +13,7 @@ use snowdrift::dem::contact::{
 use snowdrift::dem::material::{MaterialTable, PairParams};
 use snowdrift::dem::stability::{analyse, CohesiveContact, StabilityParams};
 use snowdrift::dem::{
-    BlowupLimits, ContactModelSpec, DemConfig, DemRng, Domain, Interaction, Material, Wall,
-    WallShape, World,
+    BlowupLimits, ContactModelSpec, DemRng, Interaction, Material, Wall, WallShape, World,
 };
 
 const R: f64 = 1.5e-3;
@@ -222,29 +223,19 @@ fn wall_rest_and_pull_off_with_edem_original_area() {
     let f_po = kc * d_po / 3.0;
     let m = 30.0 * 4.0 / 3.0 * PI * R.powi(3);
     let period = 2.0 * PI * (m / (0.5 * kc)).sqrt();
-    let cfg = DemConfig {
-        dt_s: period / 200.0,
-        gravity_m_s2: [0.0; 3],
-        domain: Domain {
-            x_min: -1.0,
-            x_max: 1.0,
-            z_min: -1.0,
-            z_max: 1.0,
-            span_m: 0.011,
-        },
-        skin_m: 3e-4,
-        skin_horizon_steps: 0,
-        contact: ContactModelSpec {
+    let cfg = common::free_dem(
+        period / 200.0,
+        ContactModelSpec {
             friction_normal_force: FrictionNormalForce::Contact,
             cohesion_area: CohesionArea::EdemLinearV1,
             ..Default::default()
         },
-        blowup: BlowupLimits {
+        BlowupLimits {
             max_overlap_ratio: 0.5,
             ..Default::default()
         },
-        implicit_damping: false,
-    };
+        false,
+    );
     let floor = Wall {
         shape: WallShape::PlaneZ { z_m: 0.0 },
         material: 1,
@@ -435,29 +426,19 @@ fn overlap_detector_sits_above_the_scenes_own_resting_overlap() {
     let p = pair(false);
     let dc = delta_c(&p, 0.5 * R, 4.0);
     let run = |gap_overlap: f64, max_ratio: f64| {
-        let cfg = DemConfig {
-            dt_s: 2e-6,
-            gravity_m_s2: [0.0; 3],
-            domain: Domain {
-                x_min: -1.0,
-                x_max: 1.0,
-                z_min: -1.0,
-                z_max: 1.0,
-                span_m: 0.011,
-            },
-            skin_m: 3e-4,
-            skin_horizon_steps: 0,
-            contact: ContactModelSpec {
+        let cfg = common::free_dem(
+            2e-6,
+            ContactModelSpec {
                 cohesion_area: CohesionArea::EdemLinearV1,
                 friction_normal_force: FrictionNormalForce::Contact,
                 ..Default::default()
             },
-            blowup: BlowupLimits {
+            BlowupLimits {
                 max_overlap_ratio: max_ratio,
                 ..Default::default()
             },
-            implicit_damping: false,
-        };
+            false,
+        );
         let mut w = World::new(cfg, MaterialTable::zhao2016(), vec![], DemRng::new(1, 0)).unwrap();
         w.add_particle([0.0, 0.005, 0.0], R, 0).unwrap();
         w.add_particle([0.0, 0.005, 2.0 * R - gap_overlap], R, 0)
@@ -495,29 +476,19 @@ fn cohesive_snap_in_swings_to_25_16_of_the_resting_overlap() {
     let m = 30.0 * 4.0 / 3.0 * PI * R.powi(3);
     let k_n = 0.5 * 4.0 * K * PI * 0.5 * R;
     let dt = 2.0 * PI * (0.5 * m / k_n).sqrt() / 400.0;
-    let cfg = DemConfig {
-        dt_s: dt,
-        gravity_m_s2: [0.0; 3],
-        domain: Domain {
-            x_min: -1.0,
-            x_max: 1.0,
-            z_min: -1.0,
-            z_max: 1.0,
-            span_m: 0.011,
-        },
-        skin_m: 3e-4,
-        skin_horizon_steps: 0,
-        contact: ContactModelSpec {
+    let cfg = common::free_dem(
+        dt,
+        ContactModelSpec {
             cohesion_area: CohesionArea::EdemLinearV1,
             ..Default::default()
         },
-        blowup: BlowupLimits {
+        BlowupLimits {
             max_overlap_ratio: 0.9,
             ke_window_steps: 0,
             ..Default::default()
         },
-        implicit_damping: true,
-    };
+        true,
+    );
     let mut w = World::new(cfg, mats, vec![], DemRng::new(1, 0)).unwrap();
     w.add_particle([0.0, 0.005, 0.0], R, 0).unwrap();
     w.add_particle([0.0, 0.005, 2.0 * R - 1e-3 * dc], R, 0)

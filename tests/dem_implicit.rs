@@ -3,12 +3,13 @@
 //! explicit dashpot needs w^2 h^2 + 2 g h < 4), the stability analysis' limits, and the paper's
 //! e = 0.01 restitution at the stages' default step.
 
+mod common;
+
 use snowdrift::dem::implicit::{solve_spd6, DampingBlock};
 use snowdrift::dem::material::{effective, Interaction, Material, MaterialTable};
 use snowdrift::dem::stability::{analyse, critical_step, StabilityParams};
 use snowdrift::dem::{
-    BlowupLimits, CohesionKind, ContactModelSpec, DemConfig, DemRng, DiameterDistribution, Domain,
-    World,
+    BlowupLimits, CohesionKind, ContactModelSpec, DemConfig, DemRng, DiameterDistribution, World,
 };
 
 const R: f64 = 1.5e-3;
@@ -162,26 +163,16 @@ fn pair_oscillation(wh: f64, implicit: bool, cohesive_damping: bool) -> Result<f
     let dc = (3.0 * kc / (4.0 * p.e_star * rs.sqrt())).powi(2);
     let k_n = 2.0 * p.e_star * (rs * dc).sqrt() - kc;
     let w = (k_n / ms).sqrt();
-    let cfg = DemConfig {
-        dt_s: wh / w,
-        gravity_m_s2: [0.0; 3],
-        domain: Domain {
-            x_min: -1.0,
-            x_max: 1.0,
-            z_min: -1.0,
-            z_max: 1.0,
-            span_m: 0.011,
-        },
-        skin_m: 3e-4,
-        skin_horizon_steps: 0,
-        contact: ContactModelSpec::default(),
-        blowup: BlowupLimits {
+    let cfg = common::free_dem(
+        wh / w,
+        ContactModelSpec::default(),
+        BlowupLimits {
             max_overlap_ratio: 0.5,
             ke_window_steps: 0,
             ..Default::default()
         },
-        implicit_damping: implicit,
-    };
+        implicit,
+    );
     let mut world = World::new(cfg, mats, vec![], DemRng::new(1, 0)).unwrap();
     world
         .add_particle([-R + 0.5 * dc, 0.005, 0.0], R, 0)
@@ -288,28 +279,18 @@ fn paper_restitution_at_the_stage_step() {
     let (ms, rs) = (effective(m, m), effective(R, R));
     let v = 1.0;
     let tc = 2.87 * (ms * ms / (rs * p.e_star * p.e_star * v)).powf(0.2);
-    let cfg = DemConfig {
-        dt_s: ts.dt_s,
-        gravity_m_s2: [0.0; 3],
-        domain: Domain {
-            x_min: -1.0,
-            x_max: 1.0,
-            z_min: -1.0,
-            z_max: 1.0,
-            span_m: 0.011,
-        },
-        skin_m: 3e-4,
-        skin_horizon_steps: 0,
-        contact: ContactModelSpec {
+    let cfg = common::free_dem(
+        ts.dt_s,
+        ContactModelSpec {
             cohesion: CohesionKind::None,
             ..Default::default()
         },
-        blowup: BlowupLimits {
+        BlowupLimits {
             ke_window_steps: 0,
             ..Default::default()
         },
-        implicit_damping: true,
-    };
+        true,
+    );
     let collide = |implicit: bool| {
         let mut w = World::new(
             DemConfig {

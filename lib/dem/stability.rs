@@ -212,10 +212,15 @@ pub fn analyse(p: &StabilityParams) -> StabilityAnalysis {
 fn linear_resting_overlap(kh: f64, kc: f64, f_load: f64) -> f64 {
     let delta_c = (kc / kh).powi(2);
     let g = |d: f64| kh * d.powf(1.5) - kc * d - f_load;
-    let (mut lo, mut hi) = (delta_c, delta_c.max(1e-12));
+    let (lo, mut hi) = (delta_c, delta_c.max(1e-12));
     while g(hi) < 0.0 {
         hi *= 2.0;
     }
+    bisect(g, lo, hi)
+}
+
+/// The sign change of `g` in [lo, hi] (g(lo) < 0 <= g(hi)), by 200 halvings: to the last bit.
+fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         if g(mid) < 0.0 {
@@ -276,16 +281,7 @@ impl CohesiveContact {
                 return f64::INFINITY;
             }
         }
-        let mut lo = 0.5 * hi;
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if g(mid) < 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
+        bisect(g, 0.5 * hi, hi)
     }
 }
 

@@ -894,24 +894,25 @@ impl CoupledRun {
     }
 }
 
-/// Append this invocation's stretch of simulated time and what it cost to the run's cost log.
+/// Append this invocation's stretch of simulated time (from `t0_s`, CFD step `start_counter`)
+/// and what it cost to the run's cost log.
 fn log_cost(
     dir: &Path,
+    run: &CoupledRun,
     t0_s: f64,
-    t1_s: f64,
+    start_counter: u64,
     wall_s: f64,
-    t: &Timings,
-    dem_steps: u64,
 ) -> Result<(), StageError> {
+    let t = &run.timings;
     let row = cost::CostRow {
         t_start_s: t0_s,
-        t_end_s: t1_s,
+        t_end_s: run.clock.time_s,
         wall_s,
         dem_s: t.dem_s,
         air_s: t.air_s,
         coupling_s: t.coupling_s,
         io_s: t.io_s,
-        dem_steps,
+        dem_steps: (run.clock.coupling_counter - start_counter) * run.n_sub as u64,
         threads: rayon::current_num_threads(),
     };
     cost::append(dir, &row).map_err(|e| StageError {
@@ -1036,14 +1037,12 @@ pub fn run(
             last_ckpt = p.clone();
             if stopping || budget {
                 bar.finish();
-                let steps = (run.clock.coupling_counter - start_counter) * run.n_sub as u64;
                 log_cost(
                     dir,
+                    &run,
                     t_sim0,
-                    run.clock.time_s,
+                    start_counter,
                     started.elapsed().as_secs_f64(),
-                    &run.timings,
-                    steps,
                 )?;
                 let why = if stopping {
                     "stopped by signal"
@@ -1059,14 +1058,12 @@ pub fn run(
         }
     }
     bar.finish();
-    let steps = (run.clock.coupling_counter - start_counter) * run.n_sub as u64;
     log_cost(
         dir,
+        &run,
         t_sim0,
-        run.clock.time_s,
+        start_counter,
         started.elapsed().as_secs_f64(),
-        &run.timings,
-        steps,
     )?;
     run.series
         .write_csv(&dir.join("diagnostics.csv"))

@@ -102,3 +102,29 @@ pub fn rk4_fall_speed(
     }
     -v
 }
+
+/// A DEM configuration for a few grains in free space: no gravity, a 2 m box around the origin,
+/// the paper's 11 mm slab, a fixed 0.3 mm skin.
+pub fn free_dem(
+    dt_s: f64,
+    contact: snowdrift::dem::ContactModelSpec,
+    blowup: snowdrift::dem::BlowupLimits,
+    implicit_damping: bool,
+) -> snowdrift::dem::DemConfig {
+    snowdrift::dem::DemConfig {
+        dt_s,
+        gravity_m_s2: [0.0; 3],
+        domain: snowdrift::dem::Domain {
+            x_min: -1.0,
+            x_max: 1.0,
+            z_min: -1.0,
+            z_max: 1.0,
+            span_m: 0.011,
+        },
+        skin_m: 3e-4,
+        skin_horizon_steps: 0,
+        contact,
+        blowup,
+        implicit_damping,
+    }
+}

@@ -187,18 +187,24 @@ endif
 # The cohesion sensitivity study (issue 25), also the accuracy check of the implicit dashpots
 # (issue 27): the coarse-grained Case 1 to 3.0 s under each reading of the friction cap and the
 # cohesive area, beside two bed seeds at the explicit dashpots' step, as points of the pareto
-# sweep's resumable chains (one at a time: each takes both cores), then the comparison ->
-# validation/cohesion/. About 4-5 h on this 2-core machine (each explicit point about 70 min, each
-# implicit one 25-45 min); interrupted, the same command resumes every point where it stopped,
-# and `make cohesion-report` compares whatever has finished or is running so far.
+# sweep's resumable chains (one at a time: each takes both cores), each followed by the
+# comparison -> validation/cohesion/, which keeps the finished point's record in points/<id>/
+# (committed; a recorded point is not run again). About 5-6 h on this 2-core machine (each
+# explicit point about 70 min, each implicit one 45 min); interrupted, the same command resumes
+# every point where it stopped, and `make cohesion-report` compares whatever has finished or is
+# running so far.
 COHESION_PLAN ?= pipelines/cohesion/case1-cg2.toml
 COHESION_OUT  ?= out/cohesion
 COHESION_REPORT ?= validation/cohesion
 
 cohesion-study: build
-	-$(MAKE) --no-print-directory pareto PARETO_PLAN=$(COHESION_PLAN) PARETO_OUT=$(COHESION_OUT) \
-	  PARETO_REPORT=$(COHESION_REPORT) PARETO_JOBS=1
-	$(MAKE) --no-print-directory cohesion-report
+	$(BIN)/snowdrift-pareto sweep --plan $(COHESION_PLAN) -o $(COHESION_OUT)
+	@for p in $$(sed -n 's/^PARETO_POINTS := //p' $(COHESION_OUT)/points.mk); do \
+	  if [ -f $(COHESION_REPORT)/points/$$p/figures.json ]; then echo "$$p: recorded, not run again"; continue; fi; \
+	  $(MAKE) --no-print-directory PARETO_SWEEP=1 PARETO_PLAN=$(COHESION_PLAN) PARETO_OUT=$(COHESION_OUT) \
+	    $(COHESION_OUT)/$$p/profile/metrics.json; \
+	  $(MAKE) --no-print-directory cohesion-report || exit $$?; \
+	done
 
 # Points still running are profiled as far as their snapshots go (profile-partial/).
 cohesion-report: build

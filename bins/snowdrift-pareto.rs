@@ -133,11 +133,12 @@ fn main() -> ExitCode {
         } => ParetoPlan::load(&plan)
             .map_err(StageError::bad_input)
             .and_then(|p| {
-                let rows = compare::collect(&p, &sweep, count_span_m);
-                let files = compare::write(&p, &rows, &title, &output).map_err(|e| StageError {
-                    code: 1,
-                    message: e,
-                })?;
+                let rows = compare::collect(&p, &sweep, Some(&output), count_span_m);
+                let files =
+                    compare::write(&p, &sweep, &rows, &title, &output).map_err(|e| StageError {
+                        code: 1,
+                        message: e,
+                    })?;
                 for r in &rows {
                     println!("{:<18} {:<12} t = {:.2} s", r.id, r.status, r.t_end_s);
                 }

@@ -115,7 +115,7 @@ fn study_figures_against_hand_values() {
         false,
         990,
     );
-    let rows = collect(&plan, &sweep, 0.011);
+    let rows = collect(&plan, &sweep, None, 0.011);
     let (b, s2, o) = (&rows[0], &rows[1], &rows[2]);
     assert_eq!(
         (b.status.as_str(), o.status.as_str()),
@@ -145,7 +145,8 @@ fn study_figures_against_hand_values() {
     let (l2, mx) = s2.diff_ref.unwrap();
     assert!((l2 - (0.0625f64 / 6.0).sqrt()).abs() < 1e-12 && (mx - 0.2).abs() < 1e-12);
     assert_eq!(b.diff_ref.unwrap(), (0.0, 0.0));
-    let files = write(&plan, &rows, "Test study", &tmp.join("out")).unwrap();
+    let out = tmp.join("out");
+    let files = write(&plan, &sweep, &rows, "Test study", &out).unwrap();
     assert_eq!(files.len(), 4);
     let md = std::fs::read_to_string(tmp.join("out/report.md")).unwrap();
     assert!(
@@ -155,4 +156,29 @@ fn study_figures_against_hand_values() {
     assert!(md.contains("240 (92 %)"), "{md}");
     let csv = std::fs::read_to_string(tmp.join("out/summary.csv")).unwrap();
     assert_eq!(csv.lines().count(), 4);
+
+    // The finished points are kept as records; a running one is not.
+    assert!(out.join("points/base/figures.json").exists());
+    assert!(out.join("points/seed2/profile.csv").exists());
+    assert!(!out.join("points/other").exists());
+    // A new machine without the sweep folder reads the finished points back from their records,
+    // with the same figures, and the running point as not started.
+    std::fs::remove_dir_all(&sweep).unwrap();
+    let again = collect(&plan, &sweep, Some(&out), 0.011);
+    let (b2, s22, o2) = (&again[0], &again[1], &again[2]);
+    assert_eq!(b2.status, "finished (recorded)");
+    assert_eq!(o2.status, "not started");
+    assert_eq!(b2.knob, b.knob);
+    assert_eq!(
+        b2.profile.as_ref().unwrap().s_over_sd,
+        b.profile.as_ref().unwrap().s_over_sd
+    );
+    assert_eq!(
+        (b2.grains_on_roof, b2.wall_per_sim_s, b2.end_s_over_sd),
+        (b.grains_on_roof, b.wall_per_sim_s, b.end_s_over_sd)
+    );
+    assert_eq!(s22.diff_ref, s2.diff_ref);
+    // Rewriting the report from records alone keeps them.
+    write(&plan, &sweep, &again, "Test study", &out).unwrap();
+    assert!(out.join("points/base/figures.json").exists());
 }

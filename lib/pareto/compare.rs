@@ -16,6 +16,11 @@
 //!   the profile's resting grains, a stricter count);
 //! - the cost of the coupled run per simulated second (run/cost.tsv) and its DEM share;
 //! - the L2 and largest-bin difference of s/S_d from the reference point.
+//!
+//! A study's runs take hours and live in an ignored folder that a new machine does not have, so
+//! `write` keeps each finished point's record (its profile.csv, metrics.json and figures.json) in
+//! `<report>/points/<id>/`, which is committed; `collect` reads a point from its record when the
+//! sweep folder holds nothing of it, and says so in its status.
 
 use super::accuracy::Profile;
 use super::output::is_noise;
@@ -95,9 +100,15 @@ pub fn difference(p: &Profile, r: &Profile) -> Option<(f64, f64)> {
     Some((l2, max))
 }
 
-/// Read every point of `plan` from `sweep`; `count_span_m` is the slab the roof count is given
-/// for (Case 1's 0.011 m).
-pub fn collect(plan: &ParetoPlan, sweep: &Path, count_span_m: f64) -> Vec<PointFigures> {
+/// Read every point of `plan` from `sweep`, or from its record under `records` (a report
+/// folder written by [`write`]) where the sweep holds nothing of it; `count_span_m` is the slab
+/// the roof count is given for (Case 1's 0.011 m).
+pub fn collect(
+    plan: &ParetoPlan,
+    sweep: &Path,
+    records: Option<&Path>,
+    count_span_m: f64,
+) -> Vec<PointFigures> {
     let mut rows: Vec<PointFigures> = plan
         .points
         .iter()
@@ -125,11 +136,22 @@ pub fn collect(plan: &ParetoPlan, sweep: &Path, count_span_m: f64) -> Vec<PointF
                 dem_share: None,
                 diff_ref: None,
             };
+            let done = dir.join("run").join("done").exists();
+            if !done {
+                if let Some(rec) = records.and_then(|r| read_record(&r.join("points").join(&p.id)))
+                {
+                    return PointFigures {
+                        knob: f.knob,
+                        change: f.change,
+                        ..rec
+                    };
+                }
+            }
             if dir.join("run").join("failed").exists() {
                 f.status = "failed (run/failed)".into();
                 return f;
             }
-            let (pdir, status) = if dir.join("run").join("done").exists() {
+            let (pdir, status) = if done {
                 (dir.join("profile"), "finished")
             } else {
                 (dir.join("profile-partial"), "running")
@@ -178,6 +200,60 @@ pub fn collect(plan: &ParetoPlan, sweep: &Path, count_span_m: f64) -> Vec<PointF
         }
     }
     rows
+}
+
+/// The figures of a finished point kept beside its profile (figures.json).
+fn figures_json(r: &PointFigures) -> serde_json::Value {
+    serde_json::json!({
+        "id": r.id,
+        "t_end_s": r.t_end_s,
+        "t_stable_s": r.t_stable_s,
+        "final_change": r.final_change,
+        "bare_length_h": r.bare_length_h,
+        "end_s_over_sd": r.end_s_over_sd,
+        "grains_on_roof": r.grains_on_roof,
+        "wall_per_sim_s": r.wall_per_sim_s,
+        "dem_share": r.dem_share,
+    })
+}
+
+/// A point read back from its record folder; `None` if there is none or it is damaged.
+fn read_record(dir: &Path) -> Option<PointFigures> {
+    let j = read_json(&dir.join("figures.json")).ok()?;
+    let prof = Profile::read(dir).ok()?;
+    let num = |k: &str| j[k].as_f64();
+    Some(PointFigures {
+        id: j["id"].as_str()?.to_string(),
+        knob: String::new(),
+        change: String::new(),
+        status: "finished (recorded)".into(),
+        profile: Some(prof),
+        t_end_s: num("t_end_s")?,
+        t_stable_s: num("t_stable_s"),
+        final_change: num("final_change"),
+        bare_length_h: num("bare_length_h").unwrap_or(f64::NAN),
+        end_s_over_sd: num("end_s_over_sd").unwrap_or(f64::NAN),
+        grains_on_roof: num("grains_on_roof").unwrap_or(f64::NAN),
+        wall_per_sim_s: num("wall_per_sim_s"),
+        dem_share: num("dem_share"),
+        diff_ref: None,
+    })
+}
+
+/// Keep each point that finished in this sweep as a record under `out/points/<id>/`.
+fn write_records(sweep: &Path, rows: &[PointFigures], out: &Path) -> Result<(), String> {
+    for r in rows.iter().filter(|r| r.status == "finished") {
+        let dst = out.join("points").join(&r.id);
+        std::fs::create_dir_all(&dst).map_err(|e| format!("{}: {e}", dst.display()))?;
+        for f in ["profile.csv", "metrics.json"] {
+            let src = sweep.join(&r.id).join("profile").join(f);
+            std::fs::copy(&src, dst.join(f)).map_err(|e| format!("{}: {e}", src.display()))?;
+        }
+        let fj = dst.join("figures.json");
+        let text = serde_json::to_string_pretty(&figures_json(r)).map_err(|e| e.to_string())?;
+        std::fs::write(&fj, text + "\n").map_err(|e| format!("{}: {e}", fj.display()))?;
+    }
+    Ok(())
 }
 
 fn opt(v: Option<f64>, digits: usize) -> String {
@@ -261,14 +337,17 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
     s
 }
 
-/// Write report.md, summary.csv and profiles.svg/png into `out`.
+/// Write report.md, summary.csv and profiles.svg/png into `out`, and the record of each point
+/// that finished in `sweep` into `out/points/`.
 pub fn write(
     plan: &ParetoPlan,
+    sweep: &Path,
     rows: &[PointFigures],
     title: &str,
     out: &Path,
 ) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    write_records(sweep, rows, out)?;
     let md = out.join("report.md");
     std::fs::write(&md, markdown(plan, rows, title))
         .map_err(|e| format!("{}: {e}", md.display()))?;

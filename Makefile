@@ -9,7 +9,7 @@ CARGO  ?= cargo
 SUDO   := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 APT    := DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get
 
-.PHONY: all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help
+.PHONY: FORCE all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help
 
 all: build
 
@@ -40,6 +40,9 @@ test: build
 
 # The validation chain, one file target per stage, so an interrupted run resumes where it stopped.
 # Each stage resumes from its own restart files (--resume auto) when it was interrupted.
+# A stage depends on the keys it reads, not on the whole scene: $(OUT)/keys/<scope> holds their
+# hash (snowdrift-validate keys, rewritten only when it changes), so a new wind speed re-runs the
+# air and the coupled run but keeps the mesh and the bed, and a new bin width only the profile.
 # The coupled run goes to the scene's end time, then on in steps until the depth profile is stable
 # by the criteria file (pipelines/<scene>.criteria.toml), at most to the criteria's cap; the report
 # judges the criteria and fails the target (exit 1) if a required one fails.
@@ -54,20 +57,26 @@ validate: build $(OUT)/profile/metrics.json $(OUT)/air/air-models.md
 
 # The no-snow air for each turbulence option, against the wind tunnel's -0.4 and, on the Case 1
 # mesh, against OpenFOAM realizableKE (committed peer results).
-$(OUT)/air/air-models.md: $(OUT)/mesh.h5 $(BIN)/snowdrift-air
+$(OUT)/air/air-models.md: $(OUT)/mesh.h5 $(OUT)/keys/flow $(BIN)/snowdrift-air
 	$(BIN)/snowdrift-air --scene $(SCENE) --mesh $(OUT)/mesh.h5 -o $(OUT)/air
 
-$(OUT)/mesh.h5: $(SCENE) $(BIN)/snowdrift-mesh
+$(OUT)/keys/%: FORCE | $(BIN)/snowdrift-validate
+	@$(BIN)/snowdrift-validate keys --scene $(SCENE) --scope $* -o $@
+FORCE:
+
+$(OUT)/mesh.h5: $(OUT)/keys/mesh $(BIN)/snowdrift-mesh
 	@mkdir -p $(OUT)
 	$(BIN)/snowdrift-mesh --scene $(SCENE) -o $@
 
-$(OUT)/bed.h5: $(OUT)/mesh.h5 $(BIN)/snowdrift-settle
+$(OUT)/bed.h5: $(OUT)/mesh.h5 $(OUT)/keys/bed $(BIN)/snowdrift-settle
 	$(BIN)/snowdrift-settle --scene $(SCENE) --mesh $(OUT)/mesh.h5 -o $@ --resume auto
 
-$(OUT)/run/flow0.h5: $(OUT)/mesh.h5 $(BIN)/snowdrift-couple
+$(OUT)/run/flow0.h5: $(OUT)/mesh.h5 $(OUT)/keys/flow $(BIN)/snowdrift-couple
 	$(BIN)/snowdrift-couple --scene $(SCENE) --mesh $(OUT)/mesh.h5 -o $(OUT)/run --flow-only
 
-$(OUT)/run/done: $(OUT)/bed.h5 $(OUT)/run/flow0.h5 $(CRITERIA) $(BIN)/snowdrift-profile $(BIN)/snowdrift-validate
+# A profile older than the run's keys is of a run made with other keys: it must not say "stable".
+$(OUT)/run/done: $(OUT)/bed.h5 $(OUT)/run/flow0.h5 $(OUT)/keys/run $(CRITERIA) $(BIN)/snowdrift-profile $(BIN)/snowdrift-validate
+	@if [ -f $(OUT)/profile/metrics.json ] && [ $(OUT)/keys/run -nt $(OUT)/profile/metrics.json ]; then rm -rf $(OUT)/profile; fi
 	@while :; do \
 	  t=$$($(BIN)/snowdrift-validate next --scene $(SCENE) --criteria $(CRITERIA) --profile $(OUT)/profile) || exit $$?; \
 	  [ "$$t" = done ] && break; \
@@ -77,7 +86,7 @@ $(OUT)/run/done: $(OUT)/bed.h5 $(OUT)/run/flow0.h5 $(CRITERIA) $(BIN)/snowdrift-
 	done
 	@touch $@
 
-$(OUT)/profile/metrics.json: $(OUT)/run/done $(BIN)/snowdrift-profile $(CRITERIA)
+$(OUT)/profile/metrics.json: $(OUT)/run/done $(OUT)/keys/profile $(BIN)/snowdrift-profile $(CRITERIA)
 	$(BIN)/snowdrift-profile --scene $(SCENE) --criteria $(CRITERIA) --input $(OUT)/run -o $(OUT)/profile
 
 # The Eq. (34) sweep (Sect. 3.5.2): short coupled runs of the quick scene on the grid of

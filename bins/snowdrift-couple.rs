@@ -61,7 +61,7 @@ fn run(a: Args) -> Result<(), StageError> {
     init_threads(a.threads)?;
     let scene = Scene::load(&a.scene)?;
     let r = CheckpointReader::open(&a.mesh, &[Stage::Mesh])?;
-    r.require_scene(&scene)?;
+    r.require_keys(&scene, snowdrift::scene::Scope::Mesh)?;
     let grid: Grid = r.restore()?;
     drop(r);
     std::fs::create_dir_all(&a.output).map_err(|e| StageError {

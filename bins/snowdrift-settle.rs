@@ -58,7 +58,7 @@ fn run(a: Args) -> Result<(), StageError> {
     init_threads(a.threads)?;
     let scene = Scene::load(&a.scene)?;
     let r = CheckpointReader::open(&a.mesh, &[Stage::Mesh])?;
-    r.require_scene(&scene)?;
+    r.require_keys(&scene, snowdrift::scene::Scope::Mesh)?;
     let grid: Grid = r.restore()?;
     drop(r);
     let table = dem_setup::material_table(&scene.scene)?;

@@ -64,6 +64,18 @@ enum What {
         #[arg(long)]
         profile: PathBuf,
     },
+    /// Write the hash of the scene keys one stage reads (mesh, bed, flow, run; profile: run plus
+    /// [profile]) into a file, rewriting it only when it changes: the Makefile's stages depend
+    /// on these files instead of the scene, so editing one key re-runs only what reads it.
+    Keys {
+        #[arg(long)]
+        scene: PathBuf,
+        /// mesh, bed, flow, run or profile.
+        #[arg(long)]
+        scope: String,
+        #[arg(short, long)]
+        output: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -109,6 +121,13 @@ fn main() -> ExitCode {
             }
             Ok(())
         }),
+        What::Keys {
+            scene,
+            scope,
+            output,
+        } => Scene::load(&scene)
+            .map_err(StageError::from)
+            .and_then(|s| keys_file(&s.scene, &scope, &output)),
         What::Stable { criteria, profile } => Criteria::load(&criteria)
             .map_err(StageError::from)
             .and_then(|c| is_stable(&c, &profile))
@@ -125,4 +144,36 @@ fn main() -> ExitCode {
             }),
     };
     finish("snowdrift-validate", r)
+}
+
+/// The hash of `scope`'s keys into `output`, untouched (mtime kept) when it is already there.
+fn keys_file(s: &Scene, scope: &str, output: &std::path::Path) -> Result<(), StageError> {
+    use snowdrift::scene::Scope;
+    let text = match (Scope::from_name(scope), scope) {
+        (Some(c), _) => format!("{}\n", s.scope_hash(c)),
+        // The profile stage reads the run and the [profile] table.
+        (None, "profile") => format!(
+            "{}\n{}\n",
+            s.scope_hash(Scope::Run),
+            toml::to_string(&s.profile).unwrap_or_default()
+        ),
+        _ => {
+            return Err(StageError::bad_input(format!(
+                "--scope {scope}: allowed values are mesh, bed, flow, run, profile"
+            )))
+        }
+    };
+    if std::fs::read_to_string(output).ok().as_deref() == Some(text.as_str()) {
+        return Ok(());
+    }
+    if let Some(d) = output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(d).map_err(|e| StageError {
+            code: 1,
+            message: format!("{}: {e}", d.display()),
+        })?;
+    }
+    std::fs::write(output, text).map_err(|e| StageError {
+        code: 1,
+        message: format!("{}: {e}", output.display()),
+    })
 }

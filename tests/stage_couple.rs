@@ -385,7 +385,13 @@ extern "C" {
 #[test]
 fn checkpoint_of_another_scene_is_refused_by_name() {
     let c = prepare("scene", "");
+    // Another [settle] depth: the bed's keys differ (a scene that differs only in [couple]
+    // runs on it: tests/stage_keys.rs).
     let other = tiny_scene(&c.dir, "other-scene", "alpha_min = 0.25");
+    let text = std::fs::read_to_string(&other)
+        .unwrap()
+        .replace("initial_depth_m = 0.008", "initial_depth_m = 0.01");
+    std::fs::write(&other, text).unwrap();
     let (code, o) = run(
         COUPLE,
         &[
@@ -402,7 +408,8 @@ fn checkpoint_of_another_scene_is_refused_by_name() {
     );
     assert_eq!(code, 2, "{o}");
     assert!(
-        o.contains("tiny-couple") && o.contains("other-scene"),
+        o.contains("settle.initial_depth_m = 0.008 (file) vs 0.01 (scene)")
+            && o.contains("other-scene"),
         "{o}"
     );
 }

@@ -602,17 +602,19 @@ fn stage_profile_bad_inputs_exit_2() {
             out.to_str().unwrap(),
         ])
     };
-    // Another scene (one value changed, so another hash).
+    // Another scene: one key the run depends on changed (another bin width would be accepted:
+    // the profile's own keys are not the run's, tests/stage_keys.rs).
     let other_dir = tmpdir("bad-other");
     let other = scene_in(
         &other_dir,
-        Some(("bin_width_m = 0.03", "bin_width_m = 0.045")),
+        Some(("reference_speed_m_s = 24.0", "reference_speed_m_s = 20.0")),
     );
     let (code, _, err) = args(&other.path, &f);
     println!("wrong scene: {err}");
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("snap-0000000001.h5") && err.contains("scene"),
+        err.contains("snap-0000000001.h5")
+            && err.contains("inlet.reference_speed_m_s = 24.0 (file) vs 20.0 (scene)"),
         "{err}"
     );
     // Missing file.

@@ -6,25 +6,15 @@
 //! table the stage reads is equal, and records the source file and its SHA-256 as the parent.
 
 use crate::checkpoint::{file_sha256, read_attr_str, write_attr_str, CheckpointReader, Stage};
-use crate::scene::{LoadedScene, Scene};
+use crate::scene::{LoadedScene, Scene, Scope};
 use std::path::{Path, PathBuf};
 
 /// Tables of the scene the output of `stage` depends on; `None` for stages whose files may not be
 /// relabelled (their state depends on every table).
 pub fn tables_read_by(stage: Stage) -> Option<&'static [&'static str]> {
     match stage {
-        // lib/stages/settle.rs: fill from [geometry], [particles], [settle]; contact laws and the
-        // time step from [materials], [particles], [dem]; gravity from [air]; walls from [mesh].
-        Stage::Settle => Some(&[
-            "geometry",
-            "mesh",
-            "materials",
-            "particles",
-            "air",
-            "dem",
-            "settle",
-        ]),
-        Stage::Mesh => Some(&["geometry", "mesh"]),
+        Stage::Settle => Some(Scope::Bed.tables()),
+        Stage::Mesh => Some(Scope::Mesh.tables()),
         _ => None,
     }
 }
@@ -32,29 +22,9 @@ pub fn tables_read_by(stage: Stage) -> Option<&'static [&'static str]> {
 /// The first key of `tables` whose value differs between two scenes, as
 /// `[table] key = a (source) vs b (target)`.
 pub fn first_difference(a: &Scene, b: &Scene, tables: &[&str]) -> Option<String> {
-    let va = toml::Value::try_from(a).ok()?;
-    let vb = toml::Value::try_from(b).ok()?;
-    let empty = toml::Table::new();
-    for t in tables {
-        let ta = va.get(t).and_then(|v| v.as_table()).unwrap_or(&empty);
-        let tb = vb.get(t).and_then(|v| v.as_table()).unwrap_or(&empty);
-        let mut keys: Vec<&String> = ta.keys().chain(tb.keys()).collect();
-        keys.sort();
-        keys.dedup();
-        for k in keys {
-            let (x, y) = (ta.get(k), tb.get(k));
-            if x != y {
-                let show =
-                    |v: Option<&toml::Value>| v.map(|v| v.to_string()).unwrap_or("absent".into());
-                return Some(format!(
-                    "[{t}] {k} = {} (source) vs {} (target)",
-                    show(x),
-                    show(y)
-                ));
-            }
-        }
-    }
-    None
+    let d = a.differences(b, tables).into_iter().next()?;
+    let (t, k) = d.key.split_once('.').unwrap_or(("", &d.key));
+    Some(format!("[{t}] {k} = {} (source) vs {} (target)", d.a, d.b))
 }
 
 /// Copy checkpoint `from` to `out`, relabelled for `scene`. Refuses a stage that may not be
@@ -104,12 +74,19 @@ pub fn rebase(from: &Path, scene: &LoadedScene, out: &Path) -> Result<PathBuf, S
             tables.join("], ["),
             if old_parent.is_empty() { "none" } else { &old_parent }
         );
-        for (k, v) in [
+        let keys: Vec<(String, String)> = Scope::ALL
+            .iter()
+            .map(|c| (c.attribute(), scene.scene.scope_hash(*c)))
+            .collect();
+        let whole = scene.hash();
+        let mut attrs: Vec<(&str, &str)> = vec![
             ("scene_name", scene.scene.scene.name.as_str()),
             ("scene_toml", scene.text.as_str()),
-            ("scene_hash", scene.hash().as_str()),
+            ("scene_hash", whole.as_str()),
             ("parent", parent.as_str()),
-        ] {
+        ];
+        attrs.extend(keys.iter().map(|(k, v)| (k.as_str(), v.as_str())));
+        for (k, v) in attrs {
             if root.attr_names()?.iter().any(|n| n == k) {
                 root.delete_attr(k)?;
             }
@@ -126,6 +103,13 @@ pub fn rebase(from: &Path, scene: &LoadedScene, out: &Path) -> Result<PathBuf, S
     // The result must now open as a file of this scene, like any stage would check it.
     let check =
         CheckpointReader::open(out, &[Stage::Settle, Stage::Mesh]).map_err(|e| e.to_string())?;
-    check.require_scene(scene).map_err(|e| e.to_string())?;
+    let scope = if check.stage == Stage::Mesh {
+        Scope::Mesh
+    } else {
+        Scope::Bed
+    };
+    check
+        .require_keys(scene, scope)
+        .map_err(|e| e.to_string())?;
     Ok(out.to_path_buf())
 }

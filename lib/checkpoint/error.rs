@@ -26,6 +26,14 @@ pub enum CheckpointError {
         found: String,
         expected: String,
     },
+    /// Written with other values of the keys a stage reads from it (crate::scene::Scope).
+    WrongKeys {
+        file: PathBuf,
+        scope: String,
+        tables: String,
+        scene: PathBuf,
+        keys: String,
+    },
     /// A group, dataset or attribute that the schema requires is absent or malformed.
     Missing {
         file: PathBuf,
@@ -66,6 +74,18 @@ impl fmt::Display for CheckpointError {
                 f,
                 "{}: checkpoint was written for scene {found}, not for this scene {expected}",
                 file.display()
+            ),
+            WrongKeys {
+                file,
+                scope,
+                tables,
+                scene,
+                keys,
+            } => write!(
+                f,
+                "{}: this {scope} file was written for other values of [{tables}] than {} has: {keys}",
+                file.display(),
+                scene.display()
             ),
             Missing { file, item, reason } => {
                 write!(f, "{}: required `{item}` is missing or malformed: {reason}", file.display())

@@ -57,6 +57,17 @@ impl Stage {
             Stage::Profile => "profile",
         }
     }
+    /// The keys a file of this stage depends on.
+    pub fn scope(self) -> crate::scene::Scope {
+        use crate::scene::Scope;
+        match self {
+            Stage::Mesh => Scope::Mesh,
+            Stage::Settle => Scope::Bed,
+            Stage::Flow => Scope::Flow,
+            Stage::Couple | Stage::Snapshot | Stage::Profile => Scope::Run,
+        }
+    }
+
     pub fn from_name(s: &str) -> Option<Stage> {
         [
             Stage::Mesh,
@@ -77,6 +88,8 @@ pub struct Provenance {
     pub scene_name: String,
     pub scene_toml: String,
     pub scene_hash: String,
+    /// Per scope (crate::scene::Scope), its attribute name and the hash of the keys it reads.
+    pub keys: Vec<(String, String)>,
     /// The file this one continued from and its SHA-256, or empty.
     pub parent: String,
     pub threads: u64,
@@ -88,6 +101,10 @@ impl Provenance {
             scene_name: scene.scene.scene.name.clone(),
             scene_toml: scene.text.clone(),
             scene_hash: scene.hash(),
+            keys: crate::scene::Scope::ALL
+                .iter()
+                .map(|c| (c.attribute(), scene.scene.scope_hash(*c)))
+                .collect(),
             parent: String::new(),
             threads: rayon::current_num_threads() as u64,
         }
@@ -147,6 +164,9 @@ impl CheckpointWriter {
             write_attr_str(root, "scene_name", &prov.scene_name)?;
             write_attr_str(root, "scene_toml", &prov.scene_toml)?;
             write_attr_str(root, "scene_hash", &prov.scene_hash)?;
+            for (k, v) in &prov.keys {
+                write_attr_str(root, k, v)?;
+            }
             write_attr_str(root, "parent", &prov.parent)?;
             write_attr_u64(root, "threads", prov.threads)?;
             Ok(())
@@ -295,7 +315,7 @@ impl CheckpointReader {
         }
     }
 
-    /// Refuse a file written for another scene.
+    /// Refuse a file written for another scene (any key differs).
     pub fn require_scene(&self, scene: &crate::scene::LoadedScene) -> Result<()> {
         let hash = scene.hash();
         if self.scene_hash != hash {
@@ -310,6 +330,46 @@ impl CheckpointReader {
             });
         }
         Ok(())
+    }
+
+    /// The hash this file records for `scope`'s keys; `None` for files written before the
+    /// per-stage fingerprints.
+    pub fn scope_hash(&self, scope: crate::scene::Scope) -> Option<String> {
+        read_attr_str(self.root(), &scope.attribute()).ok()
+    }
+
+    /// Refuse a file whose keys of `scope` differ from the scene's, naming each differing key
+    /// with both values. A file without per-scope hashes must match the whole scene.
+    pub fn require_keys(
+        &self,
+        scene: &crate::scene::LoadedScene,
+        scope: crate::scene::Scope,
+    ) -> Result<()> {
+        let Some(found) = self.scope_hash(scope) else {
+            return self.require_scene(scene);
+        };
+        if found == scene.scene.scope_hash(scope) {
+            return Ok(());
+        }
+        let keys = match crate::scene::Scene::parse(&self.scene_toml, &self.path) {
+            Ok(mine) => mine
+                .differences(&scene.scene, scope.tables())
+                .iter()
+                .map(|d| format!("{} (file) vs {} (scene)", d.key_and_file_value(), d.b))
+                .collect::<Vec<_>>(),
+            Err(_) => vec![],
+        };
+        Err(CheckpointError::WrongKeys {
+            file: self.path.clone(),
+            scope: scope.name().into(),
+            tables: scope.tables().join("], ["),
+            scene: scene.path.clone(),
+            keys: if keys.is_empty() {
+                "its scene_toml cannot be read back to say which".into()
+            } else {
+                keys.join("; ")
+            },
+        })
     }
 }
 

@@ -29,7 +29,7 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SceneError::Io { file, message } => {
-                write!(f, "{}: cannot read scene file: {message}", file.display())
+                write!(f, "{}: cannot read: {message}", file.display())
             }
             SceneError::Parse { file, message } => write!(f, "{}: {message}", file.display()),
             SceneError::Range {

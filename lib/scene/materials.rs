@@ -1,5 +1,9 @@
 //! The material library (`data/materials/*.toml`): bulk properties per material and contact
 //! parameters per pair, looked up by name from the scene.
+//!
+//! The scene's `materials.file` names either a built-in library ([`BUILTIN`], compiled into the
+//! binary so that a stage runs from any folder) or a TOML file, relative to the scene file's
+//! folder.
 
 use super::SceneError;
 use serde::{Deserialize, Serialize};
@@ -39,14 +43,53 @@ pub struct MaterialLibrary {
     pub file: PathBuf,
 }
 
+/// The libraries compiled into every binary, by the name a scene gives them.
+pub const BUILTIN: &[(&str, &str)] = &[(
+    "zhao2016",
+    include_str!("../../data/materials/zhao2016.toml"),
+)];
+
 impl MaterialLibrary {
+    /// The library a scene names: a [`BUILTIN`] name, or a file (a relative path taken from
+    /// `scene_folder`).
+    pub fn resolve(name: &str, scene_folder: &Path) -> Result<Self, SceneError> {
+        if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == name) {
+            return Self::parse(text, PathBuf::from(format!("built-in materials {name:?}")));
+        }
+        let p = Path::new(name);
+        let path = if p.is_relative() && !scene_folder.as_os_str().is_empty() {
+            scene_folder.join(p)
+        } else {
+            p.to_path_buf()
+        };
+        Self::load(&path).map_err(|e| match e {
+            SceneError::Io { file, message } => SceneError::Io {
+                file,
+                message: format!(
+                    "{message} (scene key materials.file = {name:?}; allowed: a built-in \
+                     library ({}) or a TOML file, relative to the scene file's folder)",
+                    BUILTIN
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            },
+            other => other,
+        })
+    }
+
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
         let file = path.as_ref().to_path_buf();
         let text = std::fs::read_to_string(&file).map_err(|e| SceneError::Io {
             file: file.clone(),
             message: e.to_string(),
         })?;
-        let mut lib: MaterialLibrary = toml::from_str(&text).map_err(|e| SceneError::Parse {
+        Self::parse(&text, file)
+    }
+
+    fn parse(text: &str, file: PathBuf) -> Result<Self, SceneError> {
+        let mut lib: MaterialLibrary = toml::from_str(text).map_err(|e| SceneError::Parse {
             file: file.clone(),
             message: e.to_string(),
         })?;

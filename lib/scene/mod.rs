@@ -5,11 +5,15 @@
 
 mod error;
 mod materials;
+mod scope;
 mod types;
 mod validate;
 
 pub use error::SceneError;
-pub use materials::{InteractionProps, MaterialLibrary, MaterialProps};
+pub use materials::{
+    InteractionProps, MaterialLibrary, MaterialProps, BUILTIN as BUILTIN_MATERIALS,
+};
+pub use scope::{KeyDifference, Scope};
 pub use types::*;
 
 use sha2::{Digest, Sha256};
@@ -55,7 +59,8 @@ impl Scene {
             file: path.clone(),
             message: e.to_string(),
         })?;
-        let scene = Self::parse(&text, &path)?;
+        let mut scene = Self::parse(&text, &path)?;
+        scene.folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Ok(LoadedScene { path, text, scene })
     }
 

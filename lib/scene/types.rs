@@ -28,6 +28,10 @@ pub struct Scene {
     pub couple: Couple,
     #[serde(default)]
     pub profile: Profile,
+    /// The folder relative paths in the scene resolve against: the scene file's. Not a key and
+    /// not part of the fingerprint, so a scene means the same wherever it lies.
+    #[serde(skip)]
+    pub folder: std::path::PathBuf,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -86,7 +90,8 @@ pub struct MeshParams {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Materials {
-    /// Material library (TOML), relative to the working directory. Default: the paper's Table 1.
+    /// Material library: a built-in one by name (`zhao2016`: the paper's Table 1, the default) or
+    /// a TOML file, relative to the scene file's folder.
     #[serde(default = "d::materials_file")]
     pub file: String,
     /// Material of the particles, by name in the library.
@@ -326,7 +331,7 @@ pub(crate) mod d {
         0.05
     }
     pub fn materials_file() -> String {
-        "data/materials/zhao2016.toml".into()
+        "zhao2016".into()
     }
     pub fn particle_material() -> String {
         "snow".into()

@@ -9,7 +9,7 @@ use super::dem_setup::{self, TimeStep, PARTICLE_MATERIAL};
 use crate::cfd::error::{check_courant, MAX_COURANT};
 use crate::cfd::{atmospheric_solver, AtmosphericInlet, CfdSolver, FlowState, Fluid, Settings};
 use crate::checkpoint::{
-    latest_in, numbered_path, prune_old, read_attr_f64, read_attr_u64, read_u8, restore_dem,
+    numbered_path, prune_old, read_attr_f64, read_attr_u64, read_u8, restore_dem,
     restore_dispersion, save_dem, save_dispersion, save_view, write_attr_f64, write_attr_u64,
     write_snapshot_xdmf, write_u8, CheckpointReader, CheckpointWriter, Clock, ParticleView,
     Provenance, Stage,
@@ -25,7 +25,7 @@ use crate::diagnostics::cost;
 use crate::diagnostics::TimeSeries;
 use crate::mesh::{self, Grid};
 use crate::report::Progress;
-use crate::scene::LoadedScene;
+use crate::scene::{LoadedScene, Scope};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -378,7 +378,7 @@ impl CoupledRun {
         let mut world = dem_setup::empty_world(ls, grid, table, &dt)?;
         world.config.blowup = blowup;
         let r = CheckpointReader::open(bed, &[Stage::Settle])?;
-        r.require_scene(ls)?;
+        r.require_keys(ls, Scope::Bed)?;
         let st = restore_dem(&r)?;
         world
             .import_state(&st)
@@ -438,7 +438,7 @@ impl CoupledRun {
         opt: &CoupleOptions,
     ) -> Result<Self, StageError> {
         let r = CheckpointReader::open(path, &[Stage::Couple])?;
-        r.require_scene(ls)?;
+        r.require_keys(ls, Scope::Run)?;
         let table = dem_setup::material_table(&ls.scene)?;
         let dt = dem_setup::time_step(ls, &table, opt.dt_fraction, opt.allow_unstable)?;
         let clock: Clock = r.restore()?;
@@ -942,7 +942,8 @@ pub struct CoupleSummary {
     pub neighbour_rebuilds: u64,
 }
 
-/// Load run/flow0.h5, computing it first if absent.
+/// Load run/flow0.h5, computing it first if absent or written for other [air]/[inlet]/mesh keys
+/// (the no-snow air depends on nothing else, so it is recomputed, not refused).
 pub fn load_or_compute_flow0(
     ls: &LoadedScene,
     grid: &Grid,
@@ -953,11 +954,15 @@ pub fn load_or_compute_flow0(
     let p = dir.join(FLOW0);
     if p.exists() {
         let r = CheckpointReader::open(&p, &[Stage::Flow])?;
-        r.require_scene(ls)?;
-        Ok(r.restore()?)
-    } else {
-        Ok(flow_only(ls, grid, mesh_path, dir, quiet)?.1)
+        match r.require_keys(ls, Scope::Flow) {
+            Ok(()) => return Ok(r.restore()?),
+            Err(e @ crate::checkpoint::CheckpointError::WrongKeys { .. }) => {
+                eprintln!("{e}\ncouple: computing the no-snow air again");
+            }
+            Err(e) => return Err(e.into()),
+        }
     }
+    Ok(flow_only(ls, grid, mesh_path, dir, quiet)?.1)
 }
 
 pub fn run(
@@ -975,7 +980,18 @@ pub fn run(
     })?;
     let resume_from = match opt.resume.as_deref() {
         None => None,
-        Some("auto") => latest_in(dir, CKPT),
+        Some("auto") => {
+            let a = super::resume::auto(
+                ls,
+                dir,
+                Stage::Couple,
+                Scope::Run,
+                &[CKPT, SNAP],
+                &["diagnostics.csv", crate::diagnostics::cost::COST_LOG],
+            )?;
+            super::resume::report("couple", dir, &a);
+            a.path()
+        }
         Some(p) => Some(PathBuf::from(p)),
     };
     let started = Instant::now();

@@ -108,7 +108,7 @@ pub fn coarse_grain(s: &Scene) -> CoarseGrain {
 
 /// The material table (particle = 0, wall = 1) from the scene's library.
 pub fn material_table(s: &Scene) -> Result<MaterialTable, StageError> {
-    let lib = MaterialLibrary::load(&s.materials.file)?;
+    let lib = MaterialLibrary::resolve(&s.materials.file, &s.folder)?;
     let (pn, wn) = (&s.materials.particle, &s.materials.wall);
     let pm = material(pn, lib.material("materials.particle", pn)?);
     let wm = material(wn, lib.material("materials.wall", wn)?);

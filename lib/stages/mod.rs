@@ -7,5 +7,6 @@ pub mod calibrate;
 pub mod couple;
 pub mod dem_setup;
 pub mod profile;
+pub mod resume;
 pub mod settle;
 pub mod validate;

@@ -193,7 +193,7 @@ impl SnapshotData {
 pub fn read_snapshot(path: &Path, scene: &LoadedScene) -> Result<SnapshotData, StageError> {
     use crate::checkpoint::{read_attr_f64, read_attr_u64, read_f64, read_u64, read_v3};
     let r = CheckpointReader::open(path, &INPUT_STAGES)?;
-    r.require_scene(scene)?;
+    r.require_keys(scene, r.stage.scope())?;
     let g = r.group("particles")?;
     let item = |name: &str| format!("/particles/{name}");
     let id = read_u64(&g, "id").map_err(|e| r.missing(&item("id"), e))?;
@@ -721,7 +721,7 @@ fn read_u_over_u0(
     u0: f64,
 ) -> Result<(Grid, Vec<f64>, f64), StageError> {
     let r = CheckpointReader::open(path, stages)?;
-    r.require_scene(scene)?;
+    r.require_keys(scene, r.stage.scope())?;
     let grid: Grid = if r.has_group("mesh") {
         r.restore()?
     } else {

@@ -220,7 +220,18 @@ pub fn run(
     let rdir = restart_dir(&opt.output);
     let resume_from = match opt.resume.as_deref() {
         None => None,
-        Some("auto") => latest_in(&rdir, RESTART_PREFIX),
+        Some("auto") => {
+            let a = super::resume::auto(
+                ls,
+                &rdir,
+                Stage::Settle,
+                crate::scene::Scope::Bed,
+                &[RESTART_PREFIX],
+                &[],
+            )?;
+            super::resume::report("settle", &rdir, &a);
+            a.path()
+        }
         Some(p) => Some(PathBuf::from(p)),
     };
     let spec = fill_spec(ls);
@@ -228,7 +239,7 @@ pub fn run(
     let mut parent = Some(mesh_path.to_path_buf());
     if let Some(path) = &resume_from {
         let r = CheckpointReader::open(path, &[Stage::Settle])?;
-        r.require_scene(ls)?;
+        r.require_keys(ls, crate::scene::Scope::Bed)?;
         let st = restore_dem(&r)?;
         let clock: Clock = r.restore()?;
         if clock.dt_s.to_bits() != dt.dt_s.to_bits() {

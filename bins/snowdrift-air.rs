@@ -66,6 +66,7 @@ fn run(a: Args) -> Result<(), StageError> {
             models.join(", ")
         );
     }
+    snowdrift::stages::preflight::output_folder("-o", &a.output, a.dry_run)?;
     if a.dry_run {
         return Ok(());
     }

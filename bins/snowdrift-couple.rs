@@ -5,7 +5,8 @@ use snowdrift::checkpoint::{CheckpointReader, Stage};
 use snowdrift::cli::{finish, init_threads, stop_flag, StageError};
 use snowdrift::mesh::Grid;
 use snowdrift::scene::Scene;
-use snowdrift::stages::{couple, dem_setup};
+use snowdrift::scene::{LoadedScene, Scope};
+use snowdrift::stages::{couple, dem_setup, preflight, resume};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -64,13 +65,13 @@ fn run(a: Args) -> Result<(), StageError> {
     r.require_keys(&scene, snowdrift::scene::Scope::Mesh)?;
     let grid: Grid = r.restore()?;
     drop(r);
-    std::fs::create_dir_all(&a.output).map_err(|e| StageError {
-        code: 1,
-        message: format!("{}: {e}", a.output.display()),
-    })?;
+    preflight::until(a.until, 0.0, 0.0)?;
     let table = dem_setup::material_table(&scene.scene)?;
     let dt = dem_setup::time_step(&scene, &table, a.dt_fraction, a.allow_unstable)?;
     let n_sub = scene.scene.couple.dem_steps_per_cfd_step;
+    if a.dry_run {
+        dry_run(&a, &scene, &grid, table, &dt)?;
+    }
     if a.dry_run || !a.quiet {
         println!(
             "cells {} x {}; DEM dt {:.3e} s ({:.4} T_R, {}); CFD dt {:.3e} s ({} DEM steps); end {} s",
@@ -88,6 +89,7 @@ fn run(a: Args) -> Result<(), StageError> {
         return Ok(());
     }
     if a.flow_only {
+        preflight::output_folder("--output", &a.output, false)?;
         couple::flow_only(&scene, &grid, &a.mesh, &a.output, a.quiet)?;
         return Ok(());
     }
@@ -129,6 +131,57 @@ fn run(a: Args) -> Result<(), StageError> {
         );
     }
     Ok(())
+}
+
+/// Everything a start would check, writing nothing: the bed (read in full), the restart that
+/// `--resume` would take and `--until` against it, and the output folder.
+fn dry_run(
+    a: &Args,
+    scene: &LoadedScene,
+    grid: &Grid,
+    table: snowdrift::dem::MaterialTable,
+    dt: &dem_setup::TimeStep,
+) -> Result<(), StageError> {
+    preflight::output_folder("--output", &a.output, true)?;
+    if a.flow_only {
+        return Ok(());
+    }
+    let bed = a
+        .bed
+        .as_ref()
+        .ok_or_else(|| StageError::bad_input("--bed is required unless --flow-only is given"))?;
+    let mut world = dem_setup::empty_world(scene, grid, table, dt)?;
+    preflight::bed(scene, &mut world, bed)?;
+    let dt_cfd = dt.dt_s * scene.scene.couple.dem_steps_per_cfd_step as f64;
+    let from = match a.resume.as_deref() {
+        None => None,
+        Some("auto") => {
+            let r = resume::peek(scene, &a.output, Stage::Couple, Scope::Run, "ckpt")?;
+            match &r {
+                resume::AutoResume::Superseded(d) => eprintln!(
+                    "couple --dry-run: the restarts in {} are of other keys; a start would move them to {} and start fresh",
+                    a.output.display(),
+                    d.display()
+                ),
+                other => resume::report("couple --dry-run", &a.output, other),
+            }
+            r.path()
+        }
+        Some(p) => {
+            let r = CheckpointReader::open(p, &[Stage::Couple])?;
+            r.require_keys(scene, Scope::Run)?;
+            Some(PathBuf::from(p))
+        }
+    };
+    let t0 = match &from {
+        Some(p) => {
+            let r = CheckpointReader::open(p, &[Stage::Couple])?;
+            let c: snowdrift::checkpoint::Clock = r.restore()?;
+            c.time_s
+        }
+        None => 0.0,
+    };
+    preflight::until(a.until, t0, dt_cfd)
 }
 
 fn main() -> ExitCode {

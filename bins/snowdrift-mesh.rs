@@ -49,6 +49,7 @@ fn run(a: Args) -> Result<(), StageError> {
             st.max_ratio_z
         )));
     }
+    snowdrift::stages::preflight::output_file("-o", &a.output, a.dry_run)?;
     if a.dry_run {
         return Ok(());
     }

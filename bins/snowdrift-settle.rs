@@ -66,6 +66,7 @@ fn run(a: Args) -> Result<(), StageError> {
     if a.dry_run || !a.quiet {
         println!("{}", settle::describe(&scene, &dt));
     }
+    snowdrift::stages::preflight::output_file("-o", &a.output, a.dry_run)?;
     if a.dry_run {
         return Ok(());
     }

@@ -132,6 +132,16 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
             damping: Vec::new(),
             next_id: read_attr_u64(&g, "next_id")?,
         };
+        if let Ok(n) = read_attr_u64(&g, "count") {
+            if n as usize != particles.id.len() {
+                return Err(format!(
+                    "/particles attribute count = {n}, but its arrays hold {} rows",
+                    particles.id.len()
+                )
+                .as_str()
+                .into());
+            }
+        }
         // Files written before the point-implicit damping hold none: the first half kick then
         // sees no dashpots (the explicit scheme's kick).
         let mut particles = particles;

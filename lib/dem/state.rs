@@ -130,6 +130,21 @@ impl World {
                 ));
             }
         }
+        // A centre outside the domain box is no state the stages write (a leaving grain is
+        // removed in the step it leaves): the file is damaged or of another domain.
+        let d = &self.config.domain;
+        let w = d.span_m;
+        if let Some((k, x)) =
+            p.pos.iter().enumerate().find(|(_, x)| {
+                !(d.contains(**x) && x[1] >= -w && x[1] <= 2.0 * w && x[1].is_finite())
+            })
+        {
+            return Err(format!(
+                "particle id {} lies at ({:.6}, {:.6}, {:.6}) m, outside the domain \
+                 x [{}, {}] m, y [0, {w}) m, z [{}, {}] m",
+                p.id[k], x[0], x[1], x[2], d.x_min, d.x_max, d.z_min, d.z_max
+            ));
+        }
         if let Some(&m) = p
             .material
             .iter()

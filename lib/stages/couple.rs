@@ -6,6 +6,7 @@
 //! Forces on both sides are those of one instant, so momentum balances to round-off over the step.
 
 use super::dem_setup::{self, TimeStep, PARTICLE_MATERIAL};
+use super::preflight;
 use crate::cfd::error::{check_courant, MAX_COURANT};
 use crate::cfd::{atmospheric_solver, AtmosphericInlet, CfdSolver, FlowState, Fluid, Settings};
 use crate::checkpoint::{
@@ -360,12 +361,13 @@ impl CoupledRun {
         }
     }
 
-    /// A fresh run from the settled bed and the no-snow air.
+    /// A fresh run from the settled bed and the no-snow air; `flow0` is called only once the
+    /// bed has been read and checked, so that a wrong bed is refused before minutes of air.
     pub fn start(
         ls: &LoadedScene,
         grid: &Grid,
         bed: &Path,
-        flow0: FlowState,
+        flow0: impl FnOnce() -> Result<FlowState, StageError>,
         opt: &CoupleOptions,
     ) -> Result<Self, StageError> {
         let table = dem_setup::material_table(&ls.scene)?;
@@ -377,12 +379,8 @@ impl CoupledRun {
         );
         let mut world = dem_setup::empty_world(ls, grid, table, &dt)?;
         world.config.blowup = blowup;
-        let r = CheckpointReader::open(bed, &[Stage::Settle])?;
-        r.require_keys(ls, Scope::Bed)?;
-        let st = restore_dem(&r)?;
-        world
-            .import_state(&st)
-            .map_err(|e| StageError::bad_input(format!("{}: {e}", bed.display())))?;
+        super::preflight::bed(ls, &mut world, bed)?;
+        let flow0 = flow0()?;
         let mode = ls.scene.couple.input_mode;
         let inflow = if mode == 1 {
             None
@@ -974,10 +972,7 @@ pub fn run(
     stop: &AtomicBool,
 ) -> Result<CoupleSummary, StageError> {
     let dir = &opt.output_dir;
-    std::fs::create_dir_all(dir).map_err(|e| StageError {
-        code: 1,
-        message: format!("{}: {e}", dir.display()),
-    })?;
+    preflight::output_folder("--output", dir, false)?;
     let resume_from = match opt.resume.as_deref() {
         None => None,
         Some("auto") => {
@@ -1000,12 +995,20 @@ pub fn run(
     let mut run = match &resume_from {
         Some(p) => {
             parent = p.clone();
-            CoupledRun::resume(ls, grid, p, opt)?
+            let r = CoupledRun::resume(ls, grid, p, opt)?;
+            preflight::until(opt.until_s, r.clock.time_s, r.dt_cfd())?;
+            r
         }
         None => {
-            let flow0 = load_or_compute_flow0(ls, grid, mesh_path, dir, opt.quiet)?;
+            preflight::until(opt.until_s, 0.0, 0.0)?;
             parent = bed.to_path_buf();
-            let mut r = CoupledRun::start(ls, grid, bed, flow0, opt)?;
+            let mut r = CoupledRun::start(
+                ls,
+                grid,
+                bed,
+                || load_or_compute_flow0(ls, grid, mesh_path, dir, opt.quiet),
+                opt,
+            )?;
             r.spin_up(c.spinup_time_s)?;
             r.write(&numbered_path(dir, SNAP, 0), ls, Stage::Snapshot, Some(bed))?;
             r

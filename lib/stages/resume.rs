@@ -38,6 +38,33 @@ fn run_files(dir: &Path, prefixes: &[&str], extra: &[&str]) -> Vec<PathBuf> {
     v
 }
 
+/// What `auto` would do, without moving anything (`--dry-run`); `Superseded` names the folder
+/// the restarts would move to.
+pub fn peek(
+    ls: &LoadedScene,
+    dir: &Path,
+    stage: Stage,
+    scope: Scope,
+    prefix: &str,
+) -> Result<AutoResume, StageError> {
+    let Some(latest) = latest_in(dir, prefix) else {
+        return Ok(AutoResume::Fresh);
+    };
+    let r = CheckpointReader::open(&latest, &[stage])?;
+    match r.require_keys(ls, scope) {
+        Ok(()) => Ok(AutoResume::From(latest)),
+        Err(CheckpointError::WrongKeys { .. } | CheckpointError::WrongScene { .. }) => {
+            Ok(AutoResume::Superseded(aside_folder(dir, &r, scope)))
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+fn aside_folder(dir: &Path, r: &CheckpointReader, scope: Scope) -> PathBuf {
+    let tag = r.scope_hash(scope).unwrap_or_else(|| r.scene_hash.clone());
+    dir.join(format!("superseded-{}", &tag[..tag.len().min(12)]))
+}
+
 /// Decide `--resume auto` for the restarts `<prefix>-*.h5` of `dir`, of `stage`, whose keys of
 /// `scope` must match the scene; on a mismatch move the run's files (`prefixes`, `extra`) aside.
 pub fn auto(
@@ -57,9 +84,8 @@ pub fn auto(
         Err(e @ (CheckpointError::WrongKeys { .. } | CheckpointError::WrongScene { .. })) => e,
         Err(e) => return Err(e.into()),
     };
-    let tag = r.scope_hash(scope).unwrap_or_else(|| r.scene_hash.clone());
+    let aside = aside_folder(dir, &r, scope);
     drop(r);
-    let aside = dir.join(format!("superseded-{}", &tag[..tag.len().min(12)]));
     std::fs::create_dir_all(&aside).map_err(|e| StageError {
         code: 1,
         message: format!("{}: {e}", aside.display()),

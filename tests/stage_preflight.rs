@@ -1,7 +1,8 @@
 //! Issue 24: checks before expensive work. `--dry-run` reads and checks every input and writes
 //! nothing; the output folder is tested for writing at start; the bed is checked before the air
 //! is computed; an `--until` in the past or negative is refused; a particle outside the domain
-//! and a `count` that disagrees with the arrays are refused. Each with its exit code.
+//! and a `count` that disagrees with the arrays are refused. Each with its exit code. And the
+//! run's outputs: `snapshots.xdmf` plays every snapshot on disk in ParaView.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -70,8 +71,9 @@ impl Case {
     }
 }
 
-fn prepare() -> Case {
-    let dir = std::env::temp_dir().join(format!("snowdrift-preflight-{}", std::process::id()));
+fn prepare(tag: &str) -> Case {
+    let dir =
+        std::env::temp_dir().join(format!("snowdrift-preflight-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let scene = dir.join("tiny.toml");
@@ -106,7 +108,7 @@ fn damaged_bed(c: &Case, name: &str, change: impl FnOnce(&hdf5::File)) -> String
 
 #[test]
 fn bad_inputs_are_refused_before_any_work_and_dry_run_writes_nothing() {
-    let c = prepare();
+    let c = prepare("bad");
     let out = c.f("never");
     let refused = |r: (i32, String), needle: &str| {
         assert_eq!(r.0, 2, "{}", r.1);
@@ -218,5 +220,69 @@ fn bad_inputs_are_refused_before_any_work_and_dry_run_writes_nothing() {
     }
     let (code, o) = c.couple(&c.bed, &run_dir, &["--resume", "auto", "--until", "0.004"]);
     assert_eq!(code, 0, "{o}");
+    let _ = std::fs::remove_dir_all(&c.dir);
+}
+
+#[test]
+fn snapshots_xdmf_lists_every_snapshot_and_each_dataset_it_names_exists() {
+    let c = prepare("series");
+    let run_dir = c.dir.join("run");
+    let (code, o) = c.couple(&c.bed, run_dir.to_str().unwrap(), &["--until", "0.005"]);
+    assert_eq!(code, 0, "{o}");
+    let series = std::fs::read_to_string(run_dir.join("snapshots.xdmf")).unwrap();
+    assert!(series.contains("CollectionType=\"Temporal\""), "{series}");
+    let snaps = snowdrift::checkpoint::numbered(&run_dir, "snap");
+    // One step per snapshot, in time order (the step's own Time comes first in each).
+    let steps: Vec<&str> = series.split("CollectionType=\"Spatial\"").skip(1).collect();
+    assert_eq!(steps.len(), snaps.len(), "{series}");
+    assert!(snaps.len() >= 2);
+    let times: Vec<f64> = steps
+        .iter()
+        .map(|s| {
+            s.split("<Time Value=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "{times:?}");
+    // Every HDF reference resolves to a dataset with as many values as it declares.
+    let mut checked = 0;
+    for item in series.split("<DataItem ").skip(1) {
+        let dims: usize = item
+            .split("Dimensions=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .split(' ')
+            .map(|d| d.parse::<usize>().unwrap())
+            .product();
+        let r = item.split('>').nth(1).unwrap().split('<').next().unwrap();
+        let (file, path) = r.split_once(':').unwrap();
+        let f = hdf5::File::open(run_dir.join(file)).unwrap();
+        let ds = f
+            .dataset(path.trim_start_matches('/'))
+            .unwrap_or_else(|e| panic!("{r}: {e}"));
+        assert_eq!(ds.size(), dims, "{r}");
+        checked += 1;
+    }
+    assert!(checked >= 10 * snaps.len(), "{checked}");
+    // A pruned checkpoint takes its sidecar with it.
+    for e in std::fs::read_dir(&run_dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "xmf") {
+            assert!(
+                p.with_extension("h5").exists(),
+                "{} points at nothing",
+                p.display()
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(&c.dir);
 }

@@ -24,7 +24,10 @@ pub use io::{
     write_u16, write_u32, write_u64, write_u8, write_v3,
 };
 pub use rotate::{latest_in, numbered, numbered_path, prune_old};
-pub use view::{save_view, to_view_frame, write_snapshot_xdmf, ParticleView, VIEW_GROUP};
+pub use view::{
+    save_view, to_view_frame, write_series_xdmf, write_snapshot_xdmf, ParticleView, SERIES_XDMF,
+    VIEW_GROUP,
+};
 
 use hdf5::types::VarLenUnicode;
 use std::path::{Path, PathBuf};

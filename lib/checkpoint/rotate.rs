@@ -33,12 +33,43 @@ pub fn latest_in(dir: &Path, prefix: &str) -> Option<PathBuf> {
     numbered(dir, prefix).pop().map(|(_, p)| p)
 }
 
-/// Delete all but the `keep` newest files.
+/// Delete all but the `keep` newest files, each with its .xmf sidecar (which would otherwise
+/// point ParaView at nothing).
 pub fn prune_old(dir: &Path, prefix: &str, keep: usize) -> std::io::Result<()> {
     let v = numbered(dir, prefix);
     let n = v.len().saturating_sub(keep);
     for (_, p) in v.into_iter().take(n) {
-        std::fs::remove_file(p)?;
+        std::fs::remove_file(&p)?;
+        match std::fs::remove_file(p.with_extension("xmf")) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+            _ => {}
+        }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pruning_takes_the_sidecars_with_the_files() {
+        let d = std::env::temp_dir().join(format!("snowdrift-prune-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        for s in 1..=3 {
+            std::fs::write(numbered_path(&d, "ckpt", s), "").unwrap();
+            std::fs::write(numbered_path(&d, "ckpt", s).with_extension("xmf"), "").unwrap();
+        }
+        // One without a sidecar is pruned all the same.
+        std::fs::remove_file(numbered_path(&d, "ckpt", 1).with_extension("xmf")).unwrap();
+        prune_old(&d, "ckpt", 1).unwrap();
+        let mut left: Vec<String> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["ckpt-0000000003.h5", "ckpt-0000000003.xmf"]);
+        let _ = std::fs::remove_dir_all(&d);
+    }
 }

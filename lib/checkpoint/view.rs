@@ -188,3 +188,45 @@ pub fn write_snapshot_xdmf(
     std::fs::rename(&tmp, &out)?;
     Ok(out)
 }
+
+/// The file ParaView opens to play a run: `snapshots.xdmf` in the run folder.
+pub const SERIES_XDMF: &str = "snapshots.xdmf";
+
+/// Write `dir/snapshots.xdmf`: a temporal collection with one step per snapshot `prefix-*.h5`
+/// whose sidecar exists, each step the sidecar's grids (mesh fields and particles) as a spatial
+/// collection at the sidecar's time. Rewritten whole after each snapshot, so it always lists
+/// exactly the snapshots on disk.
+pub fn write_series_xdmf(dir: &Path, prefix: &str) -> std::io::Result<PathBuf> {
+    let mut steps = String::new();
+    for (_, h5) in crate::checkpoint::numbered(dir, prefix) {
+        let Ok(xml) = std::fs::read_to_string(h5.with_extension("xmf")) else {
+            continue;
+        };
+        let (Some(a), Some(b)) = (xml.find("<Domain>"), xml.rfind("</Domain>")) else {
+            continue;
+        };
+        let inner = &xml[a + "<Domain>".len()..b];
+        let time = inner
+            .split("<Time Value=\"")
+            .nth(1)
+            .and_then(|t| t.split('"').next())
+            .unwrap_or("0");
+        let grids: String = inner
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("<Time ") && !l.trim().is_empty())
+            .map(|l| format!("    {l}\n"))
+            .collect();
+        let name = h5.file_stem().and_then(|s| s.to_str()).unwrap_or(prefix);
+        steps.push_str(&format!(
+            "      <Grid Name=\"{name}\" GridType=\"Collection\" CollectionType=\"Spatial\">\n        <Time Value=\"{time}\"/>\n{grids}      </Grid>\n"
+        ));
+    }
+    let xml = format!(
+        "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n  <Domain>\n    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n{steps}    </Grid>\n  </Domain>\n</Xdmf>\n"
+    );
+    let out = dir.join(SERIES_XDMF);
+    let tmp = dir.join(format!("{SERIES_XDMF}.tmp"));
+    std::fs::write(&tmp, xml)?;
+    std::fs::rename(&tmp, &out)?;
+    Ok(out)
+}

@@ -880,6 +880,10 @@ impl CoupledRun {
                 self.world.particles.len(),
                 self.clock.time_s,
             )
+            .and_then(|_| {
+                let dir = out.parent().unwrap_or(Path::new("."));
+                crate::checkpoint::write_series_xdmf(dir, SNAP)
+            })
             .map_err(|e| StageError {
                 code: 1,
                 message: format!("{}: {e}", out.display()),

@@ -53,6 +53,10 @@ struct Args {
     /// No progress bar or summary.
     #[arg(long)]
     quiet: bool,
+    /// Off a terminal (batch jobs, logs): a progress line every this many seconds, with the
+    /// position, rate, ETA and state; 0 for none.
+    #[arg(long, default_value_t = 60.0, value_name = "SECONDS")]
+    log_every: f64,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -60,6 +64,13 @@ struct Args {
 
 fn run(a: Args) -> Result<(), StageError> {
     init_threads(a.threads)?;
+    if !(a.log_every >= 0.0 && a.log_every.is_finite()) {
+        return Err(StageError::bad_input(format!(
+            "--log-every {}: allowed values are seconds, 0 or more",
+            a.log_every
+        )));
+    }
+    snowdrift::report::progress::configure(a.quiet, a.log_every);
     let scene = Scene::load(&a.scene)?;
     let r = CheckpointReader::open(&a.mesh, &[Stage::Mesh])?;
     r.require_keys(&scene, snowdrift::scene::Scope::Mesh)?;

@@ -2,7 +2,8 @@
 //! nothing; the output folder is tested for writing at start; the bed is checked before the air
 //! is computed; an `--until` in the past or negative is refused; a particle outside the domain
 //! and a `count` that disagrees with the arrays are refused. Each with its exit code. And the
-//! run's outputs: `snapshots.xdmf` plays every snapshot on disk in ParaView.
+//! run's outputs: `snapshots.xdmf` plays every snapshot on disk in ParaView; and the feedback
+//! off a terminal: progress lines every `--log-every` seconds, none with `--quiet`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -284,5 +285,75 @@ fn snapshots_xdmf_lists_every_snapshot_and_each_dataset_it_names_exists() {
             );
         }
     }
+    let _ = std::fs::remove_dir_all(&c.dir);
+}
+
+#[test]
+fn off_a_terminal_long_work_prints_progress_lines_unless_quiet() {
+    let c = prepare("feedback");
+    let (code, o) = run(
+        SETTLE,
+        &[
+            "--scene",
+            &c.scene,
+            "--mesh",
+            &c.mesh,
+            "-o",
+            &c.f("bed2.h5"),
+            "--log-every",
+            "0.001",
+        ],
+    );
+    assert_eq!(code, 0, "{o}");
+    // The bar follows the energy test, per mille, with the time and the target.
+    assert!(
+        o.lines().any(|l| l.starts_with("settle: ")
+            && l.contains("/1000 (")
+            && l.contains("ETA")
+            && l.contains("stop below")),
+        "{o}"
+    );
+    let (code, o) = c.couple(&c.bed, &c.f("run"), &["--until", "0.003"]);
+    assert_eq!(code, 0, "{o}");
+    assert!(
+        !o.contains("couple: ") && !o.contains("residuals"),
+        "quiet: {o}"
+    );
+    let r = run(
+        COUPLE,
+        &[
+            "--scene",
+            &c.scene,
+            "--mesh",
+            &c.mesh,
+            "--bed",
+            &c.bed,
+            "-o",
+            &c.f("run2"),
+            "--until",
+            "0.003",
+            "--log-every",
+            "0.001",
+        ],
+    );
+    assert_eq!(r.0, 0, "{}", r.1);
+    // The steady air solve, then the coupled steps with the simulated time.
+    assert!(
+        r.1.lines()
+            .any(|l| l.starts_with("air (") && l.contains("residuals mass")),
+        "{}",
+        r.1
+    );
+    assert!(
+        r.1.lines()
+            .any(|l| l.starts_with("couple: ") && l.contains("ETA") && l.contains("t = ")),
+        "{}",
+        r.1
+    );
+    assert!(
+        r.1.contains("nothing to resume") || !r.1.contains("resuming"),
+        "{}",
+        r.1
+    );
     let _ = std::fs::remove_dir_all(&c.dir);
 }

@@ -490,6 +490,11 @@ pub fn solve_monitored_with(
     sv.settings.tol = 0.0;
     let mut residual_ok_at: Option<usize> = None;
     let t0 = Instant::now();
+    let bar = crate::report::Progress::new(
+        sv.settings.max_iter as u64,
+        &format!("air ({model})"),
+        false,
+    );
     let mut report = sv
         .solve_steady_monitored(&mut state, |r, st| {
             let s = CellSampler::u(grid, st);
@@ -501,9 +506,20 @@ pub fn solve_monitored_with(
             if res_ok && residual_ok_at.is_none() {
                 residual_ok_at = Some(r.iteration);
             }
+            bar.set_message(&format!(
+                "residuals mass {:.1e} u {:.1e} w {:.1e} k {:.1e} eps {:.1e} (tolerance {tol:.0e}); {}",
+                r.mass,
+                r.u,
+                r.w,
+                r.k,
+                r.eps,
+                if steady { "steady" } else { "not yet steady" }
+            ));
+            bar.set_position(r.iteration as u64);
             steady && (stop_when_steady || res_ok)
         })
         .map_err(|e| StageError::numerical(format!("steady air ({model}): {e}")))?;
+    bar.finish();
     sv.settings.tol = tol;
     report.converged = residual_ok_at.is_some();
     let wall_s = t0.elapsed().as_secs_f64();

@@ -51,6 +51,21 @@ pub struct SettleSummary {
     pub output: PathBuf,
 }
 
+/// Units of the settle bar: per mille of the way to the kinetic-energy threshold.
+pub const ENERGY_BAR_LEN: u64 = 1000;
+
+/// Per mille of the way from `peak` down to `threshold` that `ke` has come, on a log scale.
+pub fn energy_progress(ke: f64, peak: f64, threshold: f64) -> u64 {
+    if !(ke > threshold) {
+        return ENERGY_BAR_LEN;
+    }
+    if !(peak > threshold) {
+        return 0;
+    }
+    let f = (peak / ke).ln() / (peak / threshold).ln();
+    (f.clamp(0.0, 1.0) * ENERGY_BAR_LEN as f64) as u64
+}
+
 pub fn restart_dir(output: &Path) -> PathBuf {
     let stem = output.file_stem().and_then(|s| s.to_str()).unwrap_or("bed");
     output.with_file_name(format!("{stem}-restart"))
@@ -268,8 +283,13 @@ pub fn run(
         - ls.scene.geometry.lower_roof_height_m;
     let min_steps = ((2.0 * fill_height.max(0.0) / ls.scene.air.gravity_m_s2.max(1e-9)).sqrt()
         / dt.dt_s) as u64;
-    let bar = Progress::new(max_steps, "settle", opt.quiet);
-    bar.set_position(world.step);
+    // The bar follows the stop test, not the step cap (settle.max_time_s is a safety limit a
+    // bed rarely nears): per mille of the way from the largest kinetic energy seen so far down
+    // to the threshold, on a log scale, and never backwards.
+    // Per parcel: l^3 grains' mass, so l^3 the threshold means the same speed.
+    let ke_threshold = s.ke_threshold_j * dem_setup::coarse_grain(&ls.scene).grains_per_parcel();
+    let bar = Progress::new(ENERGY_BAR_LEN, "settle", opt.quiet);
+    let mut ke_peak = 0.0f64;
     let mut converged = false;
     let start_step = world.step;
     let mut last_ckpt = world.step;
@@ -297,11 +317,20 @@ pub fn run(
             peak.ratio,
             world.particles.len() as f64,
         ]);
-        bar.set_position(world.step);
-        bar.set_message(&format!("KE/particle {ke:.2e} J"));
-        // Per parcel: l^3 grains' mass, so l^3 the threshold means the same speed.
-        let ke_threshold =
-            s.ke_threshold_j * dem_setup::coarse_grain(&ls.scene).grains_per_parcel();
+        ke_peak = ke_peak.max(ke);
+        bar.set_position(
+            bar.position()
+                .max(energy_progress(ke, ke_peak, ke_threshold)),
+        );
+        bar.set_message(&format!(
+            "t = {:.3} s, KE/particle {ke:.2e} J (stop below {ke_threshold:.1e} J{})",
+            world.time_s,
+            if world.step >= min_steps {
+                ""
+            } else {
+                ", once fallen"
+            }
+        ));
         if world.step >= min_steps && ke < ke_threshold {
             converged = true;
             break;
@@ -371,8 +400,17 @@ pub fn run(
 
 #[cfg(test)]
 mod tests {
-    use super::roof_kinetic_energy;
+    use super::{energy_progress, roof_kinetic_energy, ENERGY_BAR_LEN};
     use crate::dem::Particles;
+
+    #[test]
+    fn the_settle_bar_follows_the_energy_on_a_log_scale() {
+        // From a peak of 1e-6 J to a threshold of 1e-12 J: 1e-9 J is half way.
+        assert_eq!(energy_progress(1e-9, 1e-6, 1e-12), 500);
+        assert_eq!(energy_progress(1e-6, 1e-6, 1e-12), 0);
+        assert_eq!(energy_progress(1e-13, 1e-6, 1e-12), ENERGY_BAR_LEN);
+        assert_eq!(energy_progress(1e-9, 1e-13, 1e-12), ENERGY_BAR_LEN);
+    }
 
     #[test]
     fn grains_past_the_roof_edge_do_not_count() {

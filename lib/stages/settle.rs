@@ -63,7 +63,7 @@ pub fn energy_progress(ke: f64, peak: f64, threshold: f64) -> u64 {
         return 0;
     }
     let f = (peak / ke).ln() / (peak / threshold).ln();
-    (f.clamp(0.0, 1.0) * ENERGY_BAR_LEN as f64) as u64
+    (f.clamp(0.0, 1.0) * ENERGY_BAR_LEN as f64).round() as u64
 }
 
 pub fn restart_dir(output: &Path) -> PathBuf {

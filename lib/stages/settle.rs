@@ -409,7 +409,8 @@ mod tests {
         assert_eq!(energy_progress(1e-9, 1e-6, 1e-12), 500);
         assert_eq!(energy_progress(1e-6, 1e-6, 1e-12), 0);
         assert_eq!(energy_progress(1e-13, 1e-6, 1e-12), ENERGY_BAR_LEN);
-        assert_eq!(energy_progress(1e-9, 1e-13, 1e-12), ENERGY_BAR_LEN);
+        // No peak above the threshold seen yet: nothing to measure against.
+        assert_eq!(energy_progress(1e-9, 0.0, 1e-12), 0);
     }
 
     #[test]

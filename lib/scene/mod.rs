@@ -5,6 +5,7 @@
 
 mod error;
 mod materials;
+pub mod reference;
 mod scope;
 mod types;
 mod validate;

@@ -6,6 +6,9 @@ use std::path::Path;
 
 struct Checker<'a> {
     file: &'a Path,
+    /// When set, every rule is written down (key, what is allowed) and passes: the scene
+    /// reference is made from the rules themselves.
+    record: Option<std::cell::RefCell<Vec<(String, String)>>>,
 }
 
 impl Checker<'_> {
@@ -16,6 +19,10 @@ impl Checker<'_> {
         ok: bool,
         allowed: impl Into<String>,
     ) -> Result<(), SceneError> {
+        if let Some(r) = &self.record {
+            r.borrow_mut().push((key.into(), allowed.into()));
+            return Ok(());
+        }
         if ok && v.is_finite() {
             Ok(())
         } else {
@@ -39,6 +46,11 @@ impl Checker<'_> {
         )
     }
     fn name(&self, key: &str, v: &str, valid: &[&str]) -> Result<(), SceneError> {
+        if let Some(r) = &self.record {
+            r.borrow_mut()
+                .push((key.into(), format!("one of {}", valid.join(", "))));
+            return Ok(());
+        }
         if valid.contains(&v) {
             Ok(())
         } else {
@@ -56,7 +68,22 @@ impl Checker<'_> {
 pub const MAX_COARSE_GRAIN: f64 = 4.0;
 
 pub(super) fn check(s: &Scene, file: &Path) -> Result<(), SceneError> {
-    let c = Checker { file };
+    rules_of(s, &Checker { file, record: None })
+}
+
+/// Every rule `check` applies to `s`, as (key, what is allowed), in the order it applies them.
+/// Rules that apply only in some cases (an input mode, a coarse-graining factor) are those of
+/// `s`'s case.
+pub(super) fn rules(s: &Scene) -> Vec<(String, String)> {
+    let c = Checker {
+        file: Path::new(""),
+        record: Some(Default::default()),
+    };
+    let _ = rules_of(s, &c);
+    c.record.map(|r| r.into_inner()).unwrap_or_default()
+}
+
+fn rules_of(s: &Scene, c: &Checker) -> Result<(), SceneError> {
     let g = &s.geometry;
     c.positive("geometry.domain_length_m", g.domain_length_m, "m")?;
     c.positive("geometry.domain_height_m", g.domain_height_m, "m")?;

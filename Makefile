@@ -9,7 +9,7 @@ CARGO  ?= cargo
 SUDO   := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 APT    := DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get
 
-.PHONY: FORCE all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help
+.PHONY: FORCE pyenv all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help
 
 all: build
 
@@ -226,14 +226,24 @@ cohesion-report: build
 
 bench: bench-dem
 
+# One Python environment for every target that runs a script (the benchmarks' peer drivers):
+# a virtual environment under out/ with benches/requirements.txt, made once, remade when the
+# requirements change. tests/python_setup.rs makes one in a clean folder and imports every script.
+PYENV ?= out/pyenv
+PY    := $(PYENV)/bin/python
+pyenv: $(PYENV)/.ready
+$(PYENV)/.ready: benches/requirements.txt
+	python3 -m venv $(PYENV)
+	$(PYENV)/bin/python -m pip install -q --disable-pip-version-check -r benches/requirements.txt
+	@touch $@
+
 # DEM vs LIGGGHTS 3.8 (Debian `liggghts`, mpirun from mpi-default-bin) on the same beds, 2 threads
-# against 2 processes; python3 with numpy for the peer driver. Last line: `ratio snowdrift/liggghts: X`.
-bench-dem: deps
+# against 2 processes; the peer driver runs in the shared Python environment (make pyenv). Last line: `ratio snowdrift/liggghts: X`.
+bench-dem: deps $(PYENV)/.ready
 	@command -v liggghts >/dev/null 2>&1 || { echo "installing liggghts with apt-get"; \
 	  $(APT) update -qq && $(APT) install -y -qq liggghts >/dev/null; }
-	@python3 -c "import numpy" 2>/dev/null || python3 -m pip install -q numpy
 	$(CARGO) bench --no-run --bench dem_peer
-	python3 benches/bench_dem.py --work out/bench-dem
+	$(PY) benches/bench_dem.py --work out/bench-dem
 
 # Cost per particle-step (10^4 - 10^6 grains) and per cell-step (10^4 - 10^6 cells), each point in
 # its own process for its peak memory; log-log chart with the fitted exponents (issue 8).
@@ -252,5 +262,5 @@ clean:
 # snowdrift's steady no-snow air vs OpenFOAM v1912 simpleFoam realizableKE on the same mesh
 # (issue 4); installs the Debian package openfoam if missing. About 20-30 min on 2 cores.
 .PHONY: bench-cfd
-bench-cfd:
-	python3 benches/bench_cfd.py --workdir out/bench-cfd
+bench-cfd: deps $(PYENV)/.ready
+	$(PY) benches/bench_cfd.py --workdir out/bench-cfd

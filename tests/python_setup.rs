@@ -45,6 +45,9 @@ fn pyenv_gives_every_script_its_imports() {
         .arg(format!("PYENV={}", env.display()))
         .status()
         .unwrap();
-    assert!(o.success(), "make -q pyenv says the environment is out of date");
+    assert!(
+        o.success(),
+        "make -q pyenv says the environment is out of date"
+    );
     let _ = std::fs::remove_dir_all(&env);
 }

@@ -2,8 +2,8 @@
 //! not blank, text rendered with the embedded font).
 
 use snowdrift::report::{
-    series_colour_hex, write_field_map, write_line_chart, write_strip, FieldMap, LineChart,
-    MarkedPoint, Progress, Series, SeriesKind, StripPlot,
+    canvas_size, plot_pixels, sample_at, series_colour_hex, write_field_map, write_line_chart,
+    write_strip, FieldMap, LineChart, MarkedPoint, Progress, Series, SeriesKind, StripPlot,
 };
 use std::path::{Path, PathBuf};
 
@@ -186,11 +186,25 @@ fn report_field_map_masked_grid() {
     map.levels = 16;
     let w = write_field_map(&map, &dir.join("field")).unwrap();
     let rects = count_tag(&w.svg, "rect");
-    println!("grid {nx}x{nz}, svg rects {rects}");
-    // Merged runs: fewer rectangles than cells, but at least one per row plus 16 bar bands.
-    assert!(rects > nz + 16 && rects < nx * nz, "rects {rects}");
+    let view = ((xf[0] / h, xf[nx] / h), (zf[0] / h, zf[nz] / h));
+    let (plot_w, plot_h) = plot_pixels(&map, view);
+    let raster = (plot_w / 2) as usize * (plot_h / 2) as usize;
+    println!("grid {nx}x{nz}, plot {plot_w}x{plot_h} px, svg rects {rects}");
+    // Merged runs of the raster: far fewer rectangles than raster squares, at least one per
+    // raster row plus 16 bar bands.
+    assert!(
+        rects > (plot_h / 2) as usize + 16 && rects < raster / 4,
+        "rects {rects}"
+    );
+    // Equal scales: the plot's pixel aspect is the view's, within a pixel's rounding.
+    let aspect = (view.1 .1 - view.1 .0) / (view.0 .1 - view.0 .0);
+    assert!(
+        (plot_h as f64 / plot_w as f64 - aspect).abs() < 2.0 / plot_w as f64,
+        "{plot_w}x{plot_h} for aspect {aspect}"
+    );
     let (pw, ph, colours, _) = png_stats(&w.png);
-    assert_eq!((pw, ph), (1100, 520));
+    assert_eq!((pw, ph), canvas_size(&map, view));
+    assert_eq!(pw, 1100);
     assert!(colours > 16, "16 bands, grey, text: {colours}");
     // The PNG holds the solid grey.
     let decoder = png::Decoder::new(std::fs::File::open(&w.png).unwrap());
@@ -204,6 +218,28 @@ fn report_field_map_masked_grid() {
         .count();
     println!("grey pixels {grey}");
     assert!(grey > 5000);
+
+    // The interpolation: a field linear in x and z comes back exactly between fluid centres,
+    // and a solid cell's value does not bleed into the air beside it.
+    let lin: Vec<f64> = (0..nx * nz)
+        .map(|c| {
+            let (i, k) = (c % nx, c / nx);
+            let (xc, zc) = (0.5 * (xf[i] + xf[i + 1]), 0.5 * (zf[k] + zf[k + 1]));
+            if solid[c] {
+                1e9
+            } else {
+                0.3 + 2.0 * xc - 0.7 * zc
+            }
+        })
+        .collect();
+    let lmap = FieldMap::new(&xf, &zf, &lin, &solid);
+    let (x, z) = (6.5 * h, 3.1 * h);
+    let v = sample_at(&lmap, x, z).unwrap();
+    assert!((v - (0.3 + 2.0 * x - 0.7 * z)).abs() < 1e-9, "{v}");
+    assert!(sample_at(&lmap, 2.0 * h + 1.5 * h, 0.5 * h).is_none());
+    // Just above the lower roof (z = 1.0 H), where the cells below are solid.
+    let above = sample_at(&lmap, 3.5 * h, 1.0 * h + 0.011).unwrap();
+    assert!(above.abs() < 100.0, "{above}");
 
     // A NaN in a fluid cell is refused with the cell named.
     let mut bad = values.clone();
@@ -311,10 +347,17 @@ fn report_field_map_from_grid_fig13_window() {
     map.view = Some(((-2.0, 8.0), (0.0, 4.0)));
     map.range = Some((-0.4, 1.2));
     map.levels = 16;
+    // A snow surface over the lower roof, drawn over the field.
+    map.surface = Some(vec![(8.0, 1.0), (9.0, 1.1), (10.7, 1.2)]);
     let w = write_field_map(&map, &out_dir("report_field_grid").join("u_over_u0")).unwrap();
+    assert_eq!(
+        count_tag_coloured(&w.svg, "polyline", Some("#FFFFFF")),
+        1,
+        "the surface: a white line (on a black edge)"
+    );
     let (pw, ph, colours, _) = png_stats(&w.png);
     println!("grid {nx}x{nz}, png {pw}x{ph}, {colours} colours");
-    assert_eq!((pw, ph), (1100, 520));
+    assert_eq!((pw, ph), canvas_size(&map, ((-2.0, 8.0), (0.0, 4.0))));
     // The plotted x axis runs from -2 to 8 (x/H from the windward wall).
     let svg = std::fs::read_to_string(&w.svg).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();

@@ -2,7 +2,6 @@
 //! checkpoint's `/diagnostics` group and written as CSV.
 
 use crate::checkpoint::{read_attr_str, read_f64, write_attr_str, write_f64, Checkpoint};
-use std::io::Write;
 use std::path::Path;
 
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -59,22 +58,12 @@ impl TimeSeries {
     pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {
         let tmp = path.with_extension("csv.tmp");
         {
-            let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-            let header: Vec<String> = self
-                .columns
-                .iter()
-                .map(|(n, u)| format!("{n} [{u}]"))
-                .collect();
-            writeln!(f, "{}", header.join(","))?;
+            let mut w = csv::Writer::from_path(&tmp)?;
+            w.write_record(self.columns.iter().map(|(n, u)| format!("{n} [{u}]")))?;
             for r in 0..self.len() {
-                let row: Vec<String> = self
-                    .values
-                    .iter()
-                    .map(|c| format!("{:.9e}", c[r]))
-                    .collect();
-                writeln!(f, "{}", row.join(","))?;
+                w.write_record(self.values.iter().map(|c| format!("{:.9e}", c[r])))?;
             }
-            f.flush()?;
+            w.flush()?;
         }
         std::fs::rename(tmp, path)
     }

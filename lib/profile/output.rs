@@ -31,29 +31,42 @@ pub fn write_profile_csv(
         p.bin_width_m, p.strip.span_m, p.options.solid_fraction, s_d_m, rho_p_kg_m3, rho_snow_kg_m3
     )
     .map_err(io)?;
-    writeln!(
-        f,
-        "x_m,x_over_h,s_m,s_over_sd,surface_m,load_dem_kn_m2,load_real_kn_m2,count"
-    )
-    .map_err(io)?;
+    // The comment line above the header is not CSV; the rows are.
+    let mut w = csv::Writer::from_writer(f);
+    let cerr = |e: csv::Error| ProfileError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    w.write_record([
+        "x_m",
+        "x_over_h",
+        "s_m",
+        "s_over_sd",
+        "surface_m",
+        "load_dem_kn_m2",
+        "load_real_kn_m2",
+        "count",
+    ])
+    .map_err(cerr)?;
     let xh = p.x_over_h();
     for b in 0..p.s_volume_m.len() {
         let s = p.s_volume_m[b];
-        writeln!(
-            f,
-            "{:.6},{:.6},{:.6},{:.6},{:.6},{:.6e},{:.6e},{}",
-            p.x_centres_m[b],
-            xh[b],
-            s,
-            s / s_d_m,
-            p.s_surface_m[b],
-            load_dem_kn_m2(s, p.options.solid_fraction, rho_p_kg_m3),
-            load_real_kn_m2(s, rho_snow_kg_m3),
-            p.count[b]
-        )
-        .map_err(io)?;
+        w.write_record([
+            format!("{:.6}", p.x_centres_m[b]),
+            format!("{:.6}", xh[b]),
+            format!("{s:.6}"),
+            format!("{:.6}", s / s_d_m),
+            format!("{:.6}", p.s_surface_m[b]),
+            format!(
+                "{:.6e}",
+                load_dem_kn_m2(s, p.options.solid_fraction, rho_p_kg_m3)
+            ),
+            format!("{:.6e}", load_real_kn_m2(s, rho_snow_kg_m3)),
+            p.count[b].to_string(),
+        ])
+        .map_err(cerr)?;
     }
-    f.flush().map_err(io)
+    w.flush().map_err(io)
 }
 
 /// Fig. 9: s/S_d (volume measure) and surface/S_d against x/H, the code shapes as dashed

@@ -1,5 +1,10 @@
 //! Filled-contour (banded colour) map of a cell-centred field on a non-uniform tensor grid, with
 //! solid cells drawn grey and a colour bar — the form of the paper's Fig. 13 (u/U0 contours).
+//!
+//! The field is interpolated bilinearly between the centres of fluid cells onto a raster of
+//! [`RASTER_PX`]-pixel squares (a solid neighbour takes no part, so the building does not bleed
+//! into the air), the plot has equal scales in x and z (its height follows from its width and
+//! the view), and an optional polyline (the snow surface) is drawn over it.
 
 use super::colour::Bands;
 use super::{font, write_svg_and_png, Picture, ReportError, Written};
@@ -9,6 +14,9 @@ use std::path::Path;
 
 /// Grey of masked (solid) cells.
 pub const SOLID_GREY: RGBColor = RGBColor(150, 150, 150);
+
+/// Side of one raster square of the interpolated map, in pixels.
+pub const RASTER_PX: u32 = 2;
 
 /// A cell-centred field on faces `xf` (nx+1) and `zf` (nz+1); cell `i + nx*k`.
 #[derive(Clone, Debug)]
@@ -33,7 +41,14 @@ pub struct FieldMap<'a> {
     pub range: Option<(f64, f64)>,
     /// Number of colour bands (contour levels).
     pub levels: usize,
+    /// Canvas size; with `equal_aspect` the height is derived from the width and the view.
     pub size: (u32, u32),
+    /// Equal scales in x and z (a metre is as long across as up).
+    pub equal_aspect: bool,
+    /// Interpolate between cell centres (else each cell is one flat rectangle).
+    pub interpolate: bool,
+    /// A line drawn over the field in the grid's coordinates [m], e.g. the snow surface.
+    pub surface: Option<Vec<(f64, f64)>>,
 }
 
 impl<'a> FieldMap<'a> {
@@ -58,6 +73,9 @@ impl<'a> FieldMap<'a> {
             range: None,
             levels: 12,
             size: (1100, 520),
+            equal_aspect: true,
+            interpolate: true,
+            surface: None,
         }
     }
 }
@@ -116,6 +134,188 @@ pub fn write_field_map(map: &FieldMap, stem: &Path) -> Result<Written, ReportErr
         hi: range.1,
         levels: map.levels.max(2),
     };
+    let size = canvas_size(map, view);
+    let plot = plot_area_px(map, size);
+    let patches = if map.interpolate {
+        raster_patches(map, nx, nz, view, plot, &bands)
+    } else {
+        cell_patches(map, nx, nz, view, &bands)
+    };
+    let picture = MapPicture {
+        map,
+        view,
+        bands: &bands,
+        patches: &patches,
+    };
+    write_svg_and_png(&picture, size, stem)
+}
+
+type View = ((f64, f64), (f64, f64));
+
+/// Pixels the layout takes around the plot: (width, height) of canvas minus plot, measured
+/// on an off-screen canvas of the nominal size (the caption's and labels' heights do not
+/// depend on the canvas height).
+fn layout_overhead(map: &FieldMap, view: View) -> (u32, u32) {
+    font::ensure_registered();
+    let (w, h) = map.size;
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    let measured = (|| -> Option<(u32, u32)> {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let cc = chart(&root, map, view).ok()?;
+        let (pw, ph) = cc.plotting_area().dim_in_pixel();
+        Some((w.saturating_sub(pw), h.saturating_sub(ph)))
+    })();
+    measured.unwrap_or((240, 120))
+}
+
+/// The canvas: the given size, or with `equal_aspect` its width and the height that gives the
+/// plot equal scales.
+pub fn canvas_size(map: &FieldMap, view: View) -> (u32, u32) {
+    if !map.equal_aspect {
+        return map.size;
+    }
+    let (ow, oh) = layout_overhead(map, view);
+    let pw = map.size.0.saturating_sub(ow).max(50) as f64;
+    let aspect = (view.1 .1 - view.1 .0) / (view.0 .1 - view.0 .0);
+    (map.size.0, oh + (pw * aspect).round().max(50.0) as u32)
+}
+
+/// The plot's own pixels for `map` over `view` (its canvas as `canvas_size` makes it).
+pub fn plot_pixels(map: &FieldMap, view: View) -> (u32, u32) {
+    plot_area_px(map, canvas_size(map, view))
+}
+
+/// The value the map draws at (x, z) [m]: bilinear between fluid cell centres, `None` in a
+/// solid cell.
+pub fn sample_at(map: &FieldMap, x: f64, z: f64) -> Option<f64> {
+    let (nx, nz) = validate(map).ok()?;
+    sample(map, nx, nz, x, z)
+}
+
+/// The plot's own pixels on a canvas of `size`.
+fn plot_area_px(map: &FieldMap, size: (u32, u32)) -> (u32, u32) {
+    let fake = FieldMap {
+        size,
+        equal_aspect: false,
+        ..map.clone()
+    };
+    let (ow, oh) = layout_overhead(&fake, ((0.0, 1.0), (0.0, 1.0)));
+    (
+        size.0.saturating_sub(ow).max(1),
+        size.1.saturating_sub(oh).max(1),
+    )
+}
+
+/// Index of the interval of `faces` holding `x`, clamped.
+fn locate(faces: &[f64], x: f64) -> usize {
+    faces
+        .partition_point(|&f| f <= x)
+        .saturating_sub(1)
+        .min(faces.len() - 2)
+}
+
+/// The field at (x, z) [m]: bilinear between the four fluid cell centres around it, a solid
+/// one left out and the weights renormalised; `None` inside a solid cell.
+fn sample(map: &FieldMap, nx: usize, nz: usize, x: f64, z: f64) -> Option<f64> {
+    let (i, k) = (locate(map.xf, x), locate(map.zf, z));
+    if map.solid[i + nx * k] {
+        return None;
+    }
+    let centre = |f: &[f64], j: usize| 0.5 * (f[j] + f[j + 1]);
+    // The centres below and above x (and z), and the weight of the upper one.
+    let pair = |f: &[f64], n: usize, j: usize, v: f64| -> (usize, usize, f64) {
+        let c = centre(f, j);
+        let (a, b) = if v >= c {
+            (j, (j + 1).min(n - 1))
+        } else {
+            (j.saturating_sub(1), j)
+        };
+        let (ca, cb) = (centre(f, a), centre(f, b));
+        let t = if b > a {
+            ((v - ca) / (cb - ca)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (a, b, t)
+    };
+    let (i0, i1, tx) = pair(map.xf, nx, i, x);
+    let (k0, k1, tz) = pair(map.zf, nz, k, z);
+    let (mut sum, mut wsum) = (0.0, 0.0);
+    for (ii, wx) in [(i0, 1.0 - tx), (i1, tx)] {
+        for (kk, wz) in [(k0, 1.0 - tz), (k1, tz)] {
+            let c = ii + nx * kk;
+            let w = wx * wz;
+            if w > 0.0 && !map.solid[c] {
+                sum += w * map.values[c];
+                wsum += w;
+            }
+        }
+    }
+    Some(if wsum > 0.0 {
+        sum / wsum
+    } else {
+        map.values[i + nx * k]
+    })
+}
+
+/// Raster squares of `RASTER_PX` pixels over the view, each row's equal colours merged.
+fn raster_patches(
+    map: &FieldMap,
+    nx: usize,
+    nz: usize,
+    view: View,
+    plot: (u32, u32),
+    bands: &Bands,
+) -> Vec<Patch> {
+    let s = map.length_scale_m;
+    let (ox, oz) = map.origin_m;
+    let (cols, rows) = (
+        (plot.0 / RASTER_PX).max(1) as usize,
+        (plot.1 / RASTER_PX).max(1) as usize,
+    );
+    let (dx, dz) = (
+        (view.0 .1 - view.0 .0) / cols as f64,
+        (view.1 .1 - view.1 .0) / rows as f64,
+    );
+    let mut patches = Vec::new();
+    for r in 0..rows {
+        let (z0, z1) = (view.1 .0 + r as f64 * dz, view.1 .0 + (r + 1) as f64 * dz);
+        let mut run: Option<Patch> = None;
+        for c in 0..cols {
+            let (x0, x1) = (view.0 .0 + c as f64 * dx, view.0 .0 + (c + 1) as f64 * dx);
+            let (xm, zm) = (ox + 0.5 * (x0 + x1) * s, oz + 0.5 * (z0 + z1) * s);
+            let colour = sample(map, nx, nz, xm, zm).map_or(SOLID_GREY, |v| bands.colour(v));
+            match run.as_mut() {
+                Some(p) if p.colour == colour => p.x1 = x1,
+                _ => {
+                    patches.extend(run.take());
+                    run = Some(Patch {
+                        x0,
+                        x1,
+                        z0,
+                        z1,
+                        colour,
+                    });
+                }
+            }
+        }
+        patches.extend(run);
+    }
+    patches
+}
+
+/// One rectangle per cell (adjacent equal colours of a row merged), as the grid holds it.
+fn cell_patches(map: &FieldMap, nx: usize, nz: usize, view: View, bands: &Bands) -> Vec<Patch> {
+    let s = map.length_scale_m;
+    let (ox, oz) = map.origin_m;
+    let sx = |x: f64| (x - ox) / s;
+    let sz = |z: f64| (z - oz) / s;
+    let in_view = |i: usize, k: usize| {
+        sx(map.xf[i + 1]) > view.0 .0
+            && sx(map.xf[i]) < view.0 .1
+            && sz(map.zf[k + 1]) > view.1 .0
+            && sz(map.zf[k]) < view.1 .1
+    };
     let mut patches = Vec::new();
     for k in 0..nz {
         let mut run: Option<Patch> = None;
@@ -153,13 +353,7 @@ pub fn write_field_map(map: &FieldMap, stem: &Path) -> Result<Written, ReportErr
             patches.push(p);
         }
     }
-    let picture = MapPicture {
-        map,
-        view,
-        bands: &bands,
-        patches: &patches,
-    };
-    write_svg_and_png(&picture, map.size, stem)
+    patches
 }
 
 fn validate(map: &FieldMap) -> Result<(usize, usize), ReportError> {
@@ -205,13 +399,8 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
     let (w, _) = root.dim_in_pixel();
-    let (main, bar) = root.split_horizontally(w.saturating_sub(120));
-    let mut cc = ChartBuilder::on(&main)
-        .caption(&map.title, (font::FAMILY, 22))
-        .margin(14)
-        .x_label_area_size(48)
-        .y_label_area_size(60)
-        .build_cartesian_2d(view.0 .0..view.0 .1, view.1 .0..view.1 .1)?;
+    let (_, bar) = root.split_horizontally(w.saturating_sub(BAR_PX));
+    let mut cc = chart(root, map, view)?;
     cc.configure_mesh()
         .disable_mesh()
         .x_desc(&map.x_label)
@@ -224,7 +413,45 @@ fn draw<DB: DrawingBackend>(
             .iter()
             .map(|p| Rectangle::new([(p.x0, p.z0), (p.x1, p.z1)], p.colour.filled())),
     )?;
+    if let Some(line) = &map.surface {
+        let (ox, oz) = map.origin_m;
+        let s = map.length_scale_m;
+        let pts: Vec<(f64, f64)> = line
+            .iter()
+            .map(|&(x, z)| ((x - ox) / s, (z - oz) / s))
+            .filter(|(x, _)| (view.0 .0..=view.0 .1).contains(x))
+            .collect();
+        // A white line edged in black reads on every band.
+        cc.draw_series(LineSeries::new(pts.clone(), BLACK.stroke_width(4)))?;
+        cc.draw_series(LineSeries::new(pts, WHITE.stroke_width(2)))?;
+    }
     draw_colour_bar(&bar, bands, &map.bar_label)
+}
+
+/// Width of the colour bar's column [px].
+const BAR_PX: u32 = 120;
+
+/// The map's chart (caption, margins, label areas) on the canvas left of the colour bar.
+fn chart<'b, DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &FieldMap,
+    view: View,
+) -> Result<
+    ChartContext<
+        'b,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    DrawingAreaErrorKind<DB::ErrorType>,
+> {
+    let (w, _) = root.dim_in_pixel();
+    let (main, _) = root.split_horizontally(w.saturating_sub(BAR_PX));
+    ChartBuilder::on(&main)
+        .caption(&map.title, (font::FAMILY, 22))
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(60)
+        .build_cartesian_2d(view.0 .0..view.0 .1, view.1 .0..view.1 .1)
 }
 
 /// Vertical colour bar for banded scales, in its own drawing area.

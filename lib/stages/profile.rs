@@ -852,6 +852,11 @@ fn fluid_figures(
         map.view = Some(view);
         map.range = Some(range);
         map.levels = 16;
+        if stem == "u-snow" {
+            // The snow surface of the same file, on the lower roof.
+            let roof_z = s.geometry.lower_roof_height_m;
+            map.surface = Some(surface.iter().map(|&(x, d)| (x, roof_z + d)).collect());
+        }
         let w = report::write_field_map(&map, &dir.join(stem))
             .map_err(|e| write_failed(&dir.join(stem), e))?;
         out.extend([w.svg, w.png]);

@@ -136,6 +136,47 @@ fn stages_accept_matching_keys_and_name_the_ones_that_differ() {
         "{o}"
     );
     assert!(!d.join("bed-roof.h5").exists());
+    // A file from before the per-scope hashes (none of the keys_* attributes) is judged by its
+    // stored scene text: accepted for the wind scene, refused by key for the other roof.
+    std::fs::copy(f("mesh.h5"), f("mesh-old.h5")).unwrap();
+    {
+        let h = hdf5::File::open_rw(f("mesh-old.h5")).unwrap();
+        for c in Scope::ALL {
+            h.delete_attr(&c.attribute()).unwrap();
+        }
+    }
+    let (c, o) = run(
+        SETTLE,
+        &[
+            "--scene",
+            &wind,
+            "--mesh",
+            &f("mesh-old.h5"),
+            "-o",
+            &f("bed-old.h5"),
+            "--quiet",
+            "--dry-run",
+        ],
+    );
+    assert_eq!(c, 0, "{o}");
+    let (c, o) = run(
+        SETTLE,
+        &[
+            "--scene",
+            &roof,
+            "--mesh",
+            &f("mesh-old.h5"),
+            "-o",
+            &f("bed-old.h5"),
+            "--quiet",
+            "--dry-run",
+        ],
+    );
+    assert_eq!(c, 2, "{o}");
+    assert!(
+        o.contains("geometry.lower_roof_length_m = 0.12 (file) vs 0.15 (scene)"),
+        "{o}"
+    );
 
     // A bed settled under the wind scene is the base scene's bed too; the run of the base
     // scene profiles under another bin width.

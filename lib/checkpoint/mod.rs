@@ -342,14 +342,19 @@ impl CheckpointReader {
     }
 
     /// Refuse a file whose keys of `scope` differ from the scene's, naming each differing key
-    /// with both values. A file without per-scope hashes must match the whole scene.
+    /// with both values. A file written before the per-scope hashes is judged by its stored
+    /// scene text, read again (or, if that no longer reads, by the whole scene's hash).
     pub fn require_keys(
         &self,
         scene: &crate::scene::LoadedScene,
         scope: crate::scene::Scope,
     ) -> Result<()> {
-        let Some(found) = self.scope_hash(scope) else {
-            return self.require_scene(scene);
+        let found = match self.scope_hash(scope) {
+            Some(h) => h,
+            None => match crate::scene::Scene::parse(&self.scene_toml, &self.path) {
+                Ok(old) => old.scope_hash(scope),
+                Err(_) => return self.require_scene(scene),
+            },
         };
         if found == scene.scene.scope_hash(scope) {
             return Ok(());

@@ -9,7 +9,7 @@ CARGO  ?= cargo
 SUDO   := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 APT    := DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get
 
-.PHONY: FORCE pyenv all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help
+.PHONY: FORCE pyenv estimate all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help
 
 all: build
 
@@ -51,9 +51,13 @@ CRITERIA ?= $(SCENE:.toml=.criteria.toml)
 REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(if $(filter pipelines/tsuchiya2002-cg2.toml,$(SCENE)),validation/case1-cg2,$(OUT)/validation))
 
 # The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.
-validate: build $(OUT)/profile/metrics.json $(OUT)/air/air-models.md
+validate: build estimate $(OUT)/profile/metrics.json $(OUT)/air/air-models.md
 	$(BIN)/snowdrift-validate report --scene $(SCENE) --criteria $(CRITERIA) --run $(OUT)/run \
 	  --profile $(OUT)/profile --append $(OUT)/air/air-models.md -o $(REPORT)
+
+# Said before any work: each stage's work and its time from data/cost-model.toml.
+estimate: build
+	@$(BIN)/snowdrift-validate estimate --scene $(SCENE) --criteria $(CRITERIA)
 
 # The no-snow air for each turbulence option, against the wind tunnel's -0.4 and, on the Case 1
 # mesh, against OpenFOAM realizableKE (committed peer results).

@@ -64,6 +64,15 @@ enum What {
         #[arg(long)]
         profile: PathBuf,
     },
+    /// Print how long the chain (mesh, settle, air, coupled run to the criteria's cap) will
+    /// take on a machine like the one data/cost-model.toml was measured on.
+    Estimate {
+        #[arg(long)]
+        scene: PathBuf,
+        /// The criteria file whose cap the run goes to (else the scene's end time).
+        #[arg(long)]
+        criteria: Option<PathBuf>,
+    },
     /// Write the hash of the scene keys one stage reads (mesh, bed, flow, run; profile: run plus
     /// [profile]) into a file, rewriting it only when it changes: the Makefile's stages depend
     /// on these files instead of the scene, so editing one key re-runs only what reads it.
@@ -121,6 +130,18 @@ fn main() -> ExitCode {
             }
             Ok(())
         }),
+        What::Estimate { scene, criteria } => {
+            Scene::load(&scene).map_err(StageError::from).and_then(|s| {
+                let until = match criteria.filter(|c| c.exists()) {
+                    Some(c) => Criteria::load(&c)?.stable_state.cap_time_s,
+                    None => s.scene.couple.end_time_s,
+                };
+                let m = snowdrift::stages::estimate::CostModel::builtin();
+                let rows = snowdrift::stages::estimate::estimate(&s, until, &m)?;
+                println!("{}", snowdrift::stages::estimate::describe(&rows, &m));
+                Ok(())
+            })
+        }
         What::Keys {
             scene,
             scope,

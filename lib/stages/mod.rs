@@ -6,6 +6,7 @@ pub mod air;
 pub mod calibrate;
 pub mod couple;
 pub mod dem_setup;
+pub mod estimate;
 pub mod preflight;
 pub mod profile;
 pub mod resume;

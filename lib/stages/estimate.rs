@@ -1,0 +1,159 @@
+//! How long a chain will take, said before it starts (`snowdrift-validate estimate`, printed by
+//! `make validate`): the work of each stage from the scene (grains, cells, DEM and CFD steps
+//! to the criteria's cap) times the cost per unit of work measured on a run of this project
+//! (`data/cost-model.toml`, which names the run). It is a rate of the machine it was measured
+//! on: expect it within a factor of two on a machine like it, and a different one elsewhere.
+
+use super::dem_setup;
+use super::settle::fill_spec;
+use crate::cli::StageError;
+use crate::scene::LoadedScene;
+use serde::Deserialize;
+
+/// The measured costs per unit of work, all wall seconds on 2 threads.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CostModel {
+    pub source: String,
+    /// Settle: per particle-step, and the simulated time a bed of 0.1 m takes to come to rest
+    /// (scaled with the square root of the depth, as a fall).
+    pub settle_s_per_particle_step: f64,
+    pub settle_simulated_s_at_0_1_m: f64,
+    /// The steady no-snow air, per fluid cell.
+    pub air_steady_s_per_fluid_cell: f64,
+    /// The coupled run: DEM per particle-step (saltation included), air per fluid-cell CFD step,
+    /// and coupling plus I/O as a share of those two.
+    pub couple_dem_s_per_particle_step: f64,
+    pub couple_air_s_per_cell_step: f64,
+    pub couple_overhead_share: f64,
+}
+
+impl CostModel {
+    /// The model shipped with the binary.
+    pub fn builtin() -> Self {
+        toml::from_str(include_str!("../../data/cost-model.toml"))
+            .expect("data/cost-model.toml is valid")
+    }
+}
+
+/// One stage's estimate.
+#[derive(Clone, Debug)]
+pub struct StageEstimate {
+    pub stage: &'static str,
+    /// What the stage works on, in words.
+    pub work: String,
+    pub wall_s: f64,
+}
+
+/// The chain's stages for `ls`, the coupled run to `until_s`.
+pub fn estimate(
+    ls: &LoadedScene,
+    until_s: f64,
+    m: &CostModel,
+) -> Result<Vec<StageEstimate>, StageError> {
+    let s = &ls.scene;
+    let grid = crate::mesh::build_stepped_roof(s);
+    let fluid = grid.solid.iter().filter(|c| !**c).count() as f64;
+    let table = dem_setup::material_table(s)?;
+    let dt = dem_setup::time_step(ls, &table, None, true)?;
+    let n = fill_spec(ls).n_particles as f64;
+    let depth = s.settle.initial_depth_m.max(0.0);
+    let settle_steps = if n > 0.0 {
+        m.settle_simulated_s_at_0_1_m * (depth / 0.1).sqrt() / dt.dt_s
+    } else {
+        0.0
+    };
+    let dem_steps = until_s / dt.dt_s;
+    let cfd_steps = dem_steps / s.couple.dem_steps_per_cfd_step.max(1) as f64;
+    let couple = (n * dem_steps * m.couple_dem_s_per_particle_step
+        + fluid * cfd_steps * m.couple_air_s_per_cell_step)
+        * (1.0 + m.couple_overhead_share);
+    Ok(vec![
+        StageEstimate {
+            stage: "mesh",
+            work: format!("{} x {} cells", grid.nx(), grid.nz()),
+            wall_s: 0.0,
+        },
+        StageEstimate {
+            stage: "settle",
+            work: format!("{n:.0} grains, about {settle_steps:.0} DEM steps"),
+            wall_s: n * settle_steps * m.settle_s_per_particle_step,
+        },
+        StageEstimate {
+            stage: "air",
+            work: format!("{fluid:.0} fluid cells, steady"),
+            wall_s: fluid * m.air_steady_s_per_fluid_cell,
+        },
+        StageEstimate {
+            stage: "air x3",
+            work: "the three turbulence options compared (air-models.md)".into(),
+            wall_s: 3.0 * fluid * m.air_steady_s_per_fluid_cell,
+        },
+        StageEstimate {
+            stage: "couple",
+            work: format!(
+                "to {until_s} s: {dem_steps:.0} DEM steps of {n:.0} grains, {cfd_steps:.0} CFD steps"
+            ),
+            wall_s: couple,
+        },
+    ])
+}
+
+/// The lines `make validate` prints.
+pub fn describe(rows: &[StageEstimate], m: &CostModel) -> String {
+    let mut s = format!(
+        "estimated time of this chain on a 2-core machine ({}; expect within a factor of 2):\n",
+        m.source
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "  {:<7} {:<62} {}\n",
+            r.stage,
+            r.work,
+            if r.wall_s < 1.0 {
+                "< 1 s".to_string()
+            } else {
+                format!("~ {}", crate::report::progress::duration(r.wall_s))
+            }
+        ));
+    }
+    let total: f64 = rows.iter().map(|r| r.wall_s).sum();
+    s.push_str(&format!(
+        "  whole chain ~ {} (interrupted, `make validate` resumes where it stopped)",
+        crate::report::progress::duration(total)
+    ));
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_estimate_is_work_times_the_measured_cost() {
+        let ls = crate::scene::Scene::load(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("pipelines/tsuchiya2002-cg2.toml"),
+        )
+        .unwrap();
+        let m = CostModel::builtin();
+        let rows = estimate(&ls, 3.0, &m).unwrap();
+        let couple = rows.iter().find(|r| r.stage == "couple").unwrap();
+        // The model's own run: 870 wall s per simulated second on this scene (diary), so
+        // 3.0 s are about 2,610 s; the work counts must reproduce it within 10 %.
+        assert!(
+            (couple.wall_s / 2610.0 - 1.0).abs() < 0.1,
+            "{} s",
+            couple.wall_s
+        );
+        let text = describe(&rows, &m);
+        assert!(
+            text.contains("whole chain ~") && text.contains("couple"),
+            "{text}"
+        );
+        // Twice the time, twice the coupled cost.
+        let r6 = estimate(&ls, 6.0, &m).unwrap();
+        let c6 = r6.iter().find(|r| r.stage == "couple").unwrap().wall_s;
+        assert!((c6 / couple.wall_s - 2.0).abs() < 1e-9);
+    }
+}

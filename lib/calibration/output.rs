@@ -158,29 +158,23 @@ pub fn write_calibration_toml(r: &CalibrationReport, path: &Path) -> Result<(), 
 /// calibration.csv: one row per sweep point with its input mode, the fitted speed and log
 /// residual of the fit over all points and of its mode's fit.
 pub fn write_calibration_csv(r: &CalibrationReport, path: &Path) -> Result<(), CalibrationError> {
-    let mut text = String::new();
+    let mut comments = Vec::new();
     let head = |label: &str, fit: &PowerLawFit| {
         format!(
-            "# {label}: {}: a = {:.6e}, b = {:.6}, c = {:.6}, R^2(ln v) = {:.6}, rms ln residual = {:.4e}, condition number = {:.1}\n",
+            "{label}: {}: a = {:.6e}, b = {:.6}, c = {:.6}, R^2(ln v) = {:.6}, rms ln residual = {:.4e}, condition number = {:.1}",
             fit.form, fit.a, fit.b, fit.c, fit.r2_log, fit.rms_residual_log, fit.condition_number
         )
     };
     if let Some(fit) = &r.fit {
-        text.push_str(&head("all points", fit));
+        comments.push(head("all points", fit));
     }
     for m in &r.fits_by_mode {
         match &m.fit {
-            Some(f) => text.push_str(&head(&format!("input mode {}", m.input_mode), f)),
-            None => text.push_str(&format!(
-                "# input mode {}: no fit: {}\n",
-                m.input_mode, m.note
-            )),
+            Some(f) => comments.push(head(&format!("input mode {}", m.input_mode), f)),
+            None => comments.push(format!("input mode {}: no fit: {}", m.input_mode, m.note)),
         }
     }
-    text.push_str(
-        "input_mode,inlet_speed_m_s,inflow_rate_per_s,mean_ke_j,fitted_speed_m_s,residual_log,\
-         mode_fitted_speed_m_s,mode_residual_log\n",
-    );
+    let mut rows = Vec::new();
     let cell = |fit: Option<&PowerLawFit>, p: &SweepPoint, k: Option<usize>| match (fit, k) {
         (Some(f), Some(k)) => (
             format!("{:.6}", f.inlet_speed(p.mean_ke_j, p.inflow_rate_per_s)),
@@ -201,11 +195,31 @@ pub fn write_calibration_csv(r: &CalibrationReport, path: &Path) -> Result<(), C
             .filter(|q| q.input_mode == p.input_mode)
             .count();
         let (mfv, mres) = cell(mode_fit, p, Some(k));
-        text.push_str(&format!(
-            "{},{:.6},{:.6},{:.6e},{fv},{res},{mfv},{mres}\n",
-            p.input_mode, p.inlet_speed_m_s, p.inflow_rate_per_s, p.mean_ke_j
-        ));
+        rows.push(vec![
+            p.input_mode.to_string(),
+            format!("{:.6}", p.inlet_speed_m_s),
+            format!("{:.6}", p.inflow_rate_per_s),
+            format!("{:.6e}", p.mean_ke_j),
+            fv,
+            res,
+            mfv,
+            mres,
+        ]);
     }
+    let text = crate::report::csv_text(
+        &comments,
+        &[
+            "input_mode",
+            "inlet_speed_m_s",
+            "inflow_rate_per_s",
+            "mean_ke_j",
+            "fitted_speed_m_s",
+            "residual_log",
+            "mode_fitted_speed_m_s",
+            "mode_residual_log",
+        ],
+        rows,
+    );
     std::fs::write(path, text).map_err(|e| io_err(path)(e.to_string()))
 }
 

@@ -351,34 +351,47 @@ pub fn write(
     let md = out.join("report.md");
     std::fs::write(&md, markdown(plan, rows, title))
         .map_err(|e| format!("{}: {e}", md.display()))?;
-    let mut csv = String::from(
-        "point,status,t_end_s,t_stable_s,final_change,bare_length_h,end_s_over_sd,peak_s_over_sd,\
-         peak_x_over_h,grains_on_roof,wall_per_sim_s,dem_share,l2_vs_ref,max_bin_vs_ref\n",
+    let o = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+    let csv = crate::report::csv_text(
+        &[],
+        &[
+            "point",
+            "status",
+            "t_end_s",
+            "t_stable_s",
+            "final_change",
+            "bare_length_h",
+            "end_s_over_sd",
+            "peak_s_over_sd",
+            "peak_x_over_h",
+            "grains_on_roof",
+            "wall_per_sim_s",
+            "dem_share",
+            "l2_vs_ref",
+            "max_bin_vs_ref",
+        ],
+        rows.iter().map(|r| {
+            let (pk, px) = r.profile.as_ref().map_or((f64::NAN, f64::NAN), |p| {
+                (p.peak_s_over_sd, p.peak_x_over_h)
+            });
+            vec![
+                r.id.clone(),
+                r.status.clone(),
+                format!("{:.4}", r.t_end_s),
+                o(r.t_stable_s),
+                o(r.final_change),
+                format!("{:.4}", r.bare_length_h),
+                format!("{:.4}", r.end_s_over_sd),
+                format!("{pk:.4}"),
+                format!("{px:.4}"),
+                format!("{:.0}", r.grains_on_roof),
+                o(r.wall_per_sim_s),
+                o(r.dem_share),
+                o(r.diff_ref.map(|d| d.0)),
+                o(r.diff_ref.map(|d| d.1)),
+            ]
+        }),
     );
-    for r in rows {
-        let (pk, px) = r.profile.as_ref().map_or((f64::NAN, f64::NAN), |p| {
-            (p.peak_s_over_sd, p.peak_x_over_h)
-        });
-        let o = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-        let _ = writeln!(
-            csv,
-            "{},{},{:.4},{},{},{:.4},{:.4},{:.4},{:.4},{:.0},{},{},{},{}",
-            r.id,
-            r.status,
-            r.t_end_s,
-            o(r.t_stable_s),
-            o(r.final_change),
-            r.bare_length_h,
-            r.end_s_over_sd,
-            pk,
-            px,
-            r.grains_on_roof,
-            o(r.wall_per_sim_s),
-            o(r.dem_share),
-            o(r.diff_ref.map(|d| d.0)),
-            o(r.diff_ref.map(|d| d.1)),
-        );
-    }
     let c = out.join("summary.csv");
     std::fs::write(&c, csv).map_err(|e| format!("{}: {e}", c.display()))?;
     let mut chart = LineChart::new(

@@ -143,32 +143,46 @@ fn num(v: f64) -> String {
 }
 
 pub fn csv(rows: &[PointResult]) -> String {
-    let mut s = String::from(
-        "id,knob,change,wall_s,cpu_s,couple_wall_s,l2_s_over_sd,peak_x_error_h,peak_height_error_sd,peak_x_over_h,peak_s_over_sd,on_front,on_cpu_front,reference,status\n",
-    );
-    for r in rows {
-        let a = r.accuracy;
-        let _ = writeln!(
-            s,
-            "{},{},\"{}\",{:.1},{:.1},{:.1},{},{},{},{},{},{},{},{},\"{}\"",
-            r.id,
-            r.knob,
-            r.change.replace('"', "'"),
-            r.wall_s,
-            r.cpu_s,
-            r.couple_wall_s,
-            num(a.map_or(f64::NAN, |a| a.l2_s_over_sd)),
-            num(a.map_or(f64::NAN, |a| a.peak_x_error_h)),
-            num(a.map_or(f64::NAN, |a| a.peak_height_error_sd)),
-            num(r.peak_x_over_h),
-            num(r.peak_s_over_sd),
-            r.on_front,
-            r.on_cpu_front,
-            r.reference,
-            r.status.replace('"', "'")
-        );
-    }
-    s
+    crate::report::csv_text(
+        &[],
+        &[
+            "id",
+            "knob",
+            "change",
+            "wall_s",
+            "cpu_s",
+            "couple_wall_s",
+            "l2_s_over_sd",
+            "peak_x_error_h",
+            "peak_height_error_sd",
+            "peak_x_over_h",
+            "peak_s_over_sd",
+            "on_front",
+            "on_cpu_front",
+            "reference",
+            "status",
+        ],
+        rows.iter().map(|r| {
+            let a = r.accuracy;
+            vec![
+                r.id.clone(),
+                r.knob.clone(),
+                r.change.clone(),
+                format!("{:.1}", r.wall_s),
+                format!("{:.1}", r.cpu_s),
+                format!("{:.1}", r.couple_wall_s),
+                num(a.map_or(f64::NAN, |a| a.l2_s_over_sd)),
+                num(a.map_or(f64::NAN, |a| a.peak_x_error_h)),
+                num(a.map_or(f64::NAN, |a| a.peak_height_error_sd)),
+                num(r.peak_x_over_h),
+                num(r.peak_s_over_sd),
+                r.on_front.to_string(),
+                r.on_cpu_front.to_string(),
+                r.reference.to_string(),
+                r.status.clone(),
+            ]
+        }),
+    )
 }
 
 pub fn markdown(plan: &ParetoPlan, rows: &[PointResult], notes: &str) -> String {

@@ -803,27 +803,38 @@ pub fn compare_models(
 
 /// Per-iteration residuals and monitored figures of one steady solve.
 pub fn write_monitor_csv(r: &MonitoredSolve, path: &Path) -> Result<(), StageError> {
-    let mut t = String::from(
-        "iteration,mass,u,w,k,epsilon,drag_n_per_m,min_u_over_u0,reattachment_x_over_h,step_vortex_min_u_over_u0,elapsed_s\n",
-    );
     let m = &r.monitor;
-    for (j, h) in r.report.history.iter().enumerate() {
-        let _ = writeln!(
-            t,
-            "{},{:.4e},{:.4e},{:.4e},{:.4e},{:.4e},{:.3},{:.5},{:.5},{:.5},{:.3}",
-            j + 1,
-            h.mass,
-            h.u,
-            h.w,
-            h.k,
-            h.eps,
-            m.drag[j],
-            m.min_u[j],
-            m.reattachment_xh[j],
-            m.vortex_min_u[j],
-            m.elapsed_s[j]
-        );
-    }
+    let t = crate::report::csv_text(
+        &[],
+        &[
+            "iteration",
+            "mass",
+            "u",
+            "w",
+            "k",
+            "epsilon",
+            "drag_n_per_m",
+            "min_u_over_u0",
+            "reattachment_x_over_h",
+            "step_vortex_min_u_over_u0",
+            "elapsed_s",
+        ],
+        r.report.history.iter().enumerate().map(|(j, h)| {
+            vec![
+                (j + 1).to_string(),
+                format!("{:.4e}", h.mass),
+                format!("{:.4e}", h.u),
+                format!("{:.4e}", h.w),
+                format!("{:.4e}", h.k),
+                format!("{:.4e}", h.eps),
+                format!("{:.3}", m.drag[j]),
+                format!("{:.5}", m.min_u[j]),
+                format!("{:.5}", m.reattachment_xh[j]),
+                format!("{:.5}", m.vortex_min_u[j]),
+                format!("{:.3}", m.elapsed_s[j]),
+            ]
+        }),
+    );
     std::fs::write(path, t).map_err(|e| StageError {
         code: 1,
         message: format!("{}: {e}", path.display()),

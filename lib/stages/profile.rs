@@ -876,16 +876,23 @@ fn fluid_figures(
     let rec1 = recirculation(&line1, length_h, PROBE_HEIGHT_H);
     let rec0 = recirculation(&line0, length_h, PROBE_HEIGHT_H);
     let csv = dir.join("probe-lines.csv");
-    let mut text = format!(
-        "# u/U0 on a line {PROBE_HEIGHT_H} H above the surface (bare roof / snow surface), U0 = \
-         {u0:.6} m/s\nx_over_h,z_nosnow_m,u_over_u0_nosnow,z_snow_m,u_over_u0_snow\n"
+    let text = report::csv_text(
+        &[format!(
+            "u/U0 on a line {PROBE_HEIGHT_H} H above the surface (bare roof / snow surface), U0 = {u0:.6} m/s"
+        )],
+        &["x_over_h", "z_nosnow_m", "u_over_u0_nosnow", "z_snow_m", "u_over_u0_snow"],
+        (0..line0.x_over_h.len().min(line1.x_over_h.len())).map(|j| {
+            [
+                line0.x_over_h[j],
+                line0.z_m[j],
+                line0.u_over_u0[j],
+                line1.z_m[j],
+                line1.u_over_u0[j],
+            ]
+            .map(|v| format!("{v:.6}"))
+            .to_vec()
+        }),
     );
-    for j in 0..line0.x_over_h.len().min(line1.x_over_h.len()) {
-        text.push_str(&format!(
-            "{:.6},{:.6},{:.6},{:.6},{:.6}\n",
-            line0.x_over_h[j], line0.z_m[j], line0.u_over_u0[j], line1.z_m[j], line1.u_over_u0[j]
-        ));
-    }
     std::fs::write(&csv, text).map_err(|e| write_failed(&csv, e))?;
     out.push(csv);
     let json = serde_json::json!({

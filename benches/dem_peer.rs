@@ -146,9 +146,11 @@ fn build(prm: &Value, bed: &Bed, cohesion: bool) -> World {
             material: 1,
         });
     }
-    let mut blowup = BlowupLimits::default();
     // The loose lattice falls freely at first: the growth monitor is for coupled runs.
-    blowup.ke_window_steps = 0;
+    let blowup = BlowupLimits {
+        ke_window_steps: 0,
+        ..Default::default()
+    };
     let cfg = DemConfig {
         dt_s: num(prm, "dt_s"),
         gravity_m_s2: [0.0, 0.0, -num(prm, "gravity")],

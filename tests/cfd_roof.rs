@@ -96,7 +96,7 @@ fn run(model: &str, scale: f64, tol: f64) {
     let mut vmin = f64::INFINITY;
     for k in 0..grid.nz() {
         let z = grid.zc(k);
-        if z < H || z > 2.0 * H {
+        if !(H..=2.0 * H).contains(&z) {
             continue;
         }
         for i in 0..grid.nx() {

@@ -48,11 +48,10 @@ fn truncated_file_is_refused_without_panic() {
         let cut = d.join(format!("cut-{frac}.h5"));
         std::fs::write(&cut, &bytes[..(bytes.len() as f64 * frac) as usize]).unwrap();
         let r = std::panic::catch_unwind(|| {
-            CheckpointReader::open(&cut, &[Stage::Mesh])
-                .and_then(|r| r.restore::<Grid>().map_err(|e| e))
+            CheckpointReader::open(&cut, &[Stage::Mesh]).and_then(|r| r.restore::<Grid>())
         });
         let res = r.expect("no panic on a truncated file");
-        let err = res.err().expect("truncated file refused");
+        let err = res.expect_err("truncated file refused");
         let msg = err.to_string();
         assert!(
             msg.contains(cut.file_name().unwrap().to_str().unwrap()),
@@ -73,8 +72,7 @@ fn wrong_stage_version_and_missing_group_are_named() {
     let r = CheckpointReader::open(&p, &[Stage::Mesh]).unwrap();
     let e = r
         .group("particles")
-        .err()
-        .expect("no particles group in a mesh file");
+        .expect_err("no particles group in a mesh file");
     assert!(e.to_string().contains("/particles"), "{e}");
     drop(r);
 
@@ -110,7 +108,7 @@ fn another_scene_is_refused_by_name() {
         Scene::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/tsuchiya2002.toml"))
             .unwrap();
     let r = CheckpointReader::open(&p, &[Stage::Mesh]).unwrap();
-    let e = r.require_scene(&other).err().expect("refused");
+    let e = r.require_scene(&other).expect_err("refused");
     let msg = e.to_string();
     assert!(
         msg.contains("quick") && msg.contains("tsuchiya2002-case1"),

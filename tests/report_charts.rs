@@ -283,7 +283,7 @@ fn report_strip_plot() {
     let rects = count_tag(&w.svg, "rect");
     println!("strip rects {rects}");
     // 11 x 30 cells + 10 colour-bar bands + backgrounds/frames.
-    assert!(rects >= 330 + 10 && rects < 330 + 10 + 8, "rects {rects}");
+    assert!((330 + 10..330 + 10 + 8).contains(&rects), "rects {rects}");
     let (pw, ph, colours, ink) = png_stats(&w.png);
     assert_eq!((pw, ph), (900, 500));
     assert!(colours > 10 && ink > 0.3, "{colours} colours, ink {ink}");

@@ -417,7 +417,8 @@ fn stage_profile_run_directory_evolution_and_air() {
     let u0 = snowdrift::stages::profile::inlet_u0(&scene.scene);
     // Flat at t = 0, then a ramp of 5..9 layers that stays: stable from t = 0.1 s (window 0.2 s).
     let ramp = |xr: f64| 5 + (4.0 * xr / 0.9).floor() as usize;
-    let snaps: [(f64, &dyn Fn(f64) -> usize, f64); 3] =
+    type Layers<'a> = &'a dyn Fn(f64) -> usize;
+    let snaps: [(f64, Layers, f64); 3] =
         [(0.0, &|_| 7, 1.0), (0.1, &ramp, -0.2), (0.3, &ramp, -0.2)];
     for (t, layers, inside) in snaps {
         let step = (t * 1e5).round() as u64;

@@ -19,8 +19,7 @@ fn tiny_scene(dir: &Path) -> PathBuf {
             "initial_depth_m = 0.02",
             "initial_depth_m = 0.008\ncheckpoint_every_steps = 100000",
         )
-        .replace("bin_width_m = 0.03", "bin_width_m = 0.02")
-        .replace("file = ", "file = ");
+        .replace("bin_width_m = 0.03", "bin_width_m = 0.02");
     let text = text.replace(
         "[geometry]",
         &format!(

@@ -157,11 +157,12 @@ impl Coupler {
                 )
             };
         }
-        // dispatched once, so the particle loop is monomorphised per law
+        // dispatched once, so the particle loop is monomorphised per law; l = 1 (real grains)
+        // skips the parcel scaling
         match (&c.drag, c.coarse_grain) {
-            (DragModel::SchillerNaumann(l), f) if f == 1.0 => run!(l),
-            (DragModel::DiFelice(l), f) if f == 1.0 => run!(l),
-            (DragModel::Gidaspow(l), f) if f == 1.0 => run!(l),
+            (DragModel::SchillerNaumann(l), 1.0) => run!(l),
+            (DragModel::DiFelice(l), 1.0) => run!(l),
+            (DragModel::Gidaspow(l), 1.0) => run!(l),
             (DragModel::SchillerNaumann(l), f) => run!(&Parcel::new(l, f)),
             (DragModel::DiFelice(l), f) => run!(&Parcel::new(l, f)),
             (DragModel::Gidaspow(l), f) => run!(&Parcel::new(l, f)),

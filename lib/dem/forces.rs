@@ -4,6 +4,7 @@
 //!    partner in the pair's own slot;
 //! 2. gather pass: each particle adds the reactions of the pairs where it is the partner, in
 //!    owner-id order, then its wall contacts in wall order, and takes the closing half kick.
+//!
 //! Every sum has an order fixed by ids, so no floating-point result depends on the thread count,
 //! the list's build time or the array order. Each pass writes only slots its chunk owns.
 

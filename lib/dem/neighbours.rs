@@ -427,8 +427,7 @@ impl NeighbourList {
     /// Sort `carry` by ids, to be used as is at the next rebuild, and drop the list it came
     /// from (its indices are about to go stale).
     fn keep_carry_by_id(&mut self) {
-        self.carry
-            .sort_unstable_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)));
+        self.carry.sort_unstable_by_key(|x| (x.0, x.1));
         self.carry_preloaded = true;
         self.drop_pairs();
     }

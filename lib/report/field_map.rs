@@ -431,19 +431,19 @@ fn draw<DB: DrawingBackend>(
 /// Width of the colour bar's column [px].
 const BAR_PX: u32 = 120;
 
+/// A chart in scaled x, z coordinates.
+type MapChart<'b, DB> = ChartContext<
+    'b,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
 /// The map's chart (caption, margins, label areas) on the canvas left of the colour bar.
 fn chart<'b, DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     map: &FieldMap,
     view: View,
-) -> Result<
-    ChartContext<
-        'b,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    DrawingAreaErrorKind<DB::ErrorType>,
-> {
+) -> Result<MapChart<'b, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
     let (w, _) = root.dim_in_pixel();
     let (main, _) = root.split_horizontally(w.saturating_sub(BAR_PX));
     ChartBuilder::on(&main)

@@ -670,9 +670,13 @@ pub struct ModelRow {
     pub peer: Option<PeerFigures>,
 }
 
+/// A model's agreement with its OpenFOAM peer: the relative reattachment difference, the
+/// largest profile difference per x/H, and whether all are within 10 %.
+pub type Agreement = (Option<f64>, Vec<(f64, f64)>, bool);
+
 impl ModelRow {
-    /// (relative reattachment difference, max profile difference per x/H, all within 10 %).
-    pub fn agreement(&self) -> Option<(Option<f64>, Vec<(f64, f64)>, bool)> {
+    /// Against the committed OpenFOAM results of the same mesh, if there are any.
+    pub fn agreement(&self) -> Option<Agreement> {
         let p = self.peer.as_ref()?;
         let reatt = match (self.figures.reattachment_xh, p.reattachment_xh) {
             (Some(a), Some(b)) => Some((a - b).abs() / b),

@@ -244,8 +244,10 @@ pub fn read_snapshot(path: &Path, scene: &LoadedScene) -> Result<SnapshotData, S
         out.speed.push((u * u + v * v + w * w).sqrt());
     }
     if let Some(i) = (0..n).find(|&i| {
-        !(out.x[i].is_finite() && out.z[i].is_finite() && out.speed[i].is_finite())
-            || !(out.radius[i] > 0.0)
+        !(out.x[i].is_finite()
+            && out.z[i].is_finite()
+            && out.speed[i].is_finite()
+            && out.radius[i] > 0.0)
     }) {
         return Err(bad(
             path,
@@ -421,7 +423,6 @@ pub fn run(o: &ProfileOptions) -> Result<Vec<PathBuf>, StageError> {
         return Ok(vec![]);
     }
     let views: Vec<(f64, ParticleView)> = snaps.iter().map(|s| (s.time_s, s.view())).collect();
-    let mut cfg = cfg;
     if cfg.h0_m <= 0.0 && cfg.s_d_m.is_none() {
         // Mode 3 (no initial bed): S_d = the mean final depth, so s/S_d shows the drift's shape.
         let mut probe = cfg.clone();

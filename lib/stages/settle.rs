@@ -120,6 +120,7 @@ pub fn describe(ls: &LoadedScene, dt: &TimeStep) -> String {
     )
 }
 
+#[allow(clippy::too_many_arguments)] // each is a distinct part of the file; a struct used once adds nothing
 fn write_state(
     path: &Path,
     ls: &LoadedScene,

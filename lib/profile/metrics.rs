@@ -2,7 +2,8 @@
 //! (`super::stable`).
 
 use super::depth::DepthProfile;
-use super::stable::{detect_stable, max_abs_diff, StableRule, StableState};
+use super::stable::{detect_stable, StableRule, StableState};
+use super::window::max_abs_diff;
 use super::ProfileError;
 use serde::Serialize;
 

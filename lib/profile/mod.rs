@@ -15,15 +15,18 @@ pub mod recirculation;
 pub mod resting;
 pub mod sphere;
 pub mod stable;
+pub mod strip;
 pub mod trend;
+pub mod window;
 
-pub use depth::{depth_profile, DepthOptions, DepthProfile, RoofStrip};
+pub use depth::{depth_profile, DepthOptions, DepthProfile};
 pub use load::{load_dem_kn_m2, load_real_kn_m2, G_M_S2};
 pub use metrics::{ProfileMetrics, Snapshot};
 pub use resting::{resting_mask, speeds_from_velocity, ParticleView, RestRule};
 pub use stable::{
     detect_stable, last_window_means, StableMeasure, StableRule, StableState, WindowMean,
 };
+pub use strip::RoofStrip;
 pub use trend::{split_trend, Hindrance, TrendSplit};
 
 /// Bad input to a profile computation; the message names the quantity.

@@ -8,12 +8,12 @@ use super::codes::{
 };
 use super::depth::{
     depth_profile, solid_fraction_from_initial, solid_fraction_in_box, DepthOptions, DepthProfile,
-    RoofStrip,
 };
 use super::metrics::{profile_metrics, ProfileMetrics, Snapshot};
 use super::output::{plot_evolution, plot_profile, write_profile_csv};
 use super::resting::{resting_mask, ParticleView, RestRule};
 use super::stable::{StableMeasure, StableRule};
+use super::strip::RoofStrip;
 use super::ProfileError;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

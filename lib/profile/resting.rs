@@ -10,7 +10,7 @@
 //! projection never lengthens a distance). Slow particles lying in the air above the bed without
 //! contact (rare) and saltating or suspended particles are excluded.
 
-use super::depth::RoofStrip;
+use super::strip::RoofStrip;
 use super::ProfileError;
 
 /// Particle arrays (SoA) in metres and m/s.

@@ -15,7 +15,7 @@
 //! needs. The fit needs the whole span: over fewer windows it soaks up the fluctuation it is
 //! meant to separate.
 
-use super::stable::{counted, max_abs_diff, mean_in, median};
+use super::window::{counted, max_abs_diff, mean_in, median};
 use serde::Serialize;
 
 /// Windows the fit spans: five 0.2 s windows hold about twenty snapshots and several

@@ -45,7 +45,7 @@ pub struct RoofFrame {
 impl RoofFrame {
     pub fn from_scene(ls: &LoadedScene) -> Self {
         let g = &ls.scene.geometry;
-        let inlet = super::couple::inlet(ls);
+        let inlet = super::adapters::inlet(ls);
         RoofFrame {
             x_windward_m: g.lower_roof_x_m,
             h_m: g.lower_roof_height_m,
@@ -471,13 +471,13 @@ pub fn solve_monitored_with(
     turbulence_convection: crate::cfd::Convection,
 ) -> Result<MonitoredSolve, StageError> {
     let frame = RoofFrame::from_scene(ls);
-    let fluid = super::couple::fluid(ls);
+    let fluid = super::adapters::fluid(ls);
     let settings = Settings {
         turbulence_convection,
         ..settings
     };
     let mut sv: CfdSolver =
-        atmospheric_solver(grid, &super::couple::inlet(ls), model, fluid, settings)
+        atmospheric_solver(grid, &super::adapters::inlet(ls), model, fluid, settings)
             .map_err(|e| StageError::bad_input(format!("{}: [air]: {e}", ls.path.display())))?;
     let turbulent = !sv.turbulence.is_laminar();
     let mut state = sv.initial_state();
@@ -726,7 +726,7 @@ pub fn compare_models(
         message: format!("{}: {e}", dir.display()),
     })?;
     let frame = RoofFrame::from_scene(ls);
-    let fluid = super::couple::fluid(ls);
+    let fluid = super::adapters::fluid(ls);
     let mut rows = Vec::new();
     // A model whose steady solve diverges is a finding of the comparison, not a reason to drop
     // the others: it is named with its diagnosis in the report and on stderr.

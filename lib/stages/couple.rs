@@ -8,7 +8,7 @@
 use super::dem_setup::{self, TimeStep, PARTICLE_MATERIAL};
 use super::preflight;
 use crate::cfd::error::{check_courant, MAX_COURANT};
-use crate::cfd::{atmospheric_solver, AtmosphericInlet, CfdSolver, FlowState, Fluid, Settings};
+use crate::cfd::{atmospheric_solver, CfdSolver, FlowState, Settings};
 use crate::checkpoint::{
     numbered_path, prune_old, read_attr_f64, read_attr_u64, read_u8, restore_dem,
     restore_dispersion, save_dem, save_dispersion, save_view, write_attr_f64, write_attr_u64,
@@ -78,23 +78,7 @@ pub fn columns() -> TimeSeries {
 }
 
 /// The air of the scene: Table 2 inlet, realizable k-epsilon by default.
-pub fn inlet(ls: &LoadedScene) -> AtmosphericInlet {
-    let i = &ls.scene.inlet;
-    AtmosphericInlet {
-        v_b: i.reference_speed_m_s,
-        z_b: i.reference_height_m,
-        alpha: i.power_law_exponent,
-        ..Default::default()
-    }
-}
-
-pub fn fluid(ls: &LoadedScene) -> Fluid {
-    let a = &ls.scene.air;
-    Fluid {
-        rho: a.density_kg_m3,
-        nu: a.viscosity_pa_s / a.density_kg_m3,
-    }
-}
+pub use super::adapters::{fluid, inlet};
 
 fn solver(ls: &LoadedScene, grid: &Grid) -> Result<CfdSolver, StageError> {
     atmospheric_solver(

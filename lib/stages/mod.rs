@@ -2,6 +2,7 @@
 //! They compose the physics modules; the binaries stay thin, and every failure is a
 //! [`crate::cli::StageError`] with the exit code of docs/design.md §1.
 
+pub mod adapters;
 pub mod air;
 pub mod calibrate;
 pub mod couple;

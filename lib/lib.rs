@@ -15,6 +15,7 @@ pub mod diagnostics;
 pub mod mesh;
 pub mod pareto;
 pub mod profile;
+pub mod registry;
 pub mod report;
 pub mod scene;
 pub mod stages;

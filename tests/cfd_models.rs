@@ -7,11 +7,19 @@ use snowdrift::cfd::turbulence::{
 
 #[test]
 fn names_select_models_and_list_valid_ones() {
+    // Each name selects a model whose own name selects it again ("none" is laminar's alias).
     for n in Turbulence::NAMES {
-        assert_eq!(Turbulence::from_name(n).unwrap().name(), n);
+        let m = Turbulence::from_name(n).unwrap();
+        assert_eq!(Turbulence::from_name(m.name()).unwrap(), m);
     }
+    assert_eq!(Turbulence::from_name("none").unwrap().name(), "laminar");
     let e = Turbulence::from_name("kw_sst").unwrap_err();
-    assert!(e.contains("realizable_ke") && e.contains("laminar"), "{e}");
+    assert_eq!((e.kind, e.name.as_str()), ("turbulence model", "kw_sst"));
+    let text = e.to_string();
+    assert!(
+        text.contains("realizable_ke") && text.contains("laminar"),
+        "{text}"
+    );
 }
 
 #[test]

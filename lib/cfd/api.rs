@@ -17,7 +17,7 @@ pub fn atmospheric_solver(
     fluid: Fluid,
     settings: Settings,
 ) -> Result<CfdSolver, CfdError> {
-    let model = Turbulence::from_name(turbulence).map_err(CfdError::Setup)?;
+    let model = Turbulence::from_name(turbulence).map_err(|e| CfdError::Setup(e.to_string()))?;
     let bc = BoundaryConditions::atmospheric(grid, inlet);
     CfdSolver::new(grid.clone(), bc, fluid, model, settings)
 }

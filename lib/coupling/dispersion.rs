@@ -105,20 +105,10 @@ pub enum DispersionModel {
     Drw(DrwParams),
 }
 
-impl DispersionModel {
-    pub const NAMES: &'static str = "none, drw";
-    pub fn from_name(name: &str) -> Result<Self, CouplingError> {
-        match name {
-            "none" => Ok(DispersionModel::None),
-            "drw" => Ok(DispersionModel::Drw(DrwParams::default())),
-            _ => Err(CouplingError::UnknownName {
-                kind: "dispersion model",
-                name: name.to_string(),
-                valid: Self::NAMES,
-            }),
-        }
-    }
-}
+crate::registry!(DispersionModel, "dispersion model", [
+    "none" => DispersionModel::None,
+    "drw" => DispersionModel::Drw(DrwParams::default()),
+]);
 
 /// The exportable state (what a checkpoint's /rng and /particles groups store).
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -5,12 +5,8 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum CouplingError {
     /// A model name in the scene that is not known; lists the valid ones.
-    #[error("unknown {kind} `{name}`; valid names: {valid}")]
-    UnknownName {
-        kind: &'static str,
-        name: String,
-        valid: &'static str,
-    },
+    #[error(transparent)]
+    UnknownName(#[from] crate::registry::UnknownName),
     /// An input array has the wrong length.
     #[error("{step}: array `{array}` has length {got}, expected {expected}")]
     Length {

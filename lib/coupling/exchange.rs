@@ -33,21 +33,11 @@ pub enum Linearisation {
     Newton,
 }
 
-impl Linearisation {
-    pub const NAMES: &'static str = "explicit, secant, newton";
-    pub fn from_name(name: &str) -> Result<Self, CouplingError> {
-        match name {
-            "explicit" => Ok(Linearisation::Explicit),
-            "secant" => Ok(Linearisation::Secant),
-            "newton" => Ok(Linearisation::Newton),
-            _ => Err(CouplingError::UnknownName {
-                kind: "drag linearisation",
-                name: name.to_string(),
-                valid: Self::NAMES,
-            }),
-        }
-    }
-}
+crate::registry!(Linearisation, "drag linearisation", [
+    "explicit" => Linearisation::Explicit,
+    "secant" => Linearisation::Secant,
+    "newton" => Linearisation::Newton,
+]);
 
 /// Balance of one exchange (all \[N\]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -20,19 +20,19 @@ pub use types::*;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
-/// Names accepted by the model slots. Each physics module owns the real registry; these lists let
-/// the scene be refused before any stage starts.
+/// Names accepted by the model slots: each family's registry table (`crate::registry`), so the
+/// scene is refused before any stage starts by the same list the physics module dispatches on.
 pub mod names {
-    pub const TURBULENCE: &[&str] = &["realizable_ke", "standard_ke", "kato_launder", "laminar"];
-    pub const CONTACT: &[&str] = &["hertz_mindlin"];
-    pub const COHESION: &[&str] = &["linear_area", "none"];
-    pub const ROLLING: &[&str] = &["cdt", "none"];
-    pub const COHESION_AREA: &[&str] = &crate::dem::CohesionArea::NAMES;
+    pub const TURBULENCE: &[&str] = crate::cfd::Turbulence::NAMES;
+    pub const CONTACT: &[&str] = crate::dem::contact::NormalKind::NAMES;
+    pub const COHESION: &[&str] = crate::dem::contact::CohesionKind::NAMES;
+    pub const ROLLING: &[&str] = crate::dem::contact::RollingKind::NAMES;
+    pub const COHESION_AREA: &[&str] = crate::dem::CohesionArea::NAMES;
     pub const DAMPING: &[&str] = &["implicit", "explicit"];
-    pub const FRICTION_NORMAL_FORCE: &[&str] = &crate::dem::FrictionNormalForce::NAMES;
-    pub const DRAG: &[&str] = &["zhao2016", "schiller_naumann", "di_felice", "gidaspow"];
-    pub const VOID_FRACTION: &[&str] = &["divided", "diffused"];
-    pub const DISPERSION: &[&str] = &["none", "drw"];
+    pub const FRICTION_NORMAL_FORCE: &[&str] = crate::dem::FrictionNormalForce::NAMES;
+    pub const DRAG: &[&str] = crate::coupling::DragModel::NAMES;
+    pub const VOID_FRACTION: &[&str] = crate::coupling::VoidFractionModel::NAMES;
+    pub const DISPERSION: &[&str] = crate::coupling::dispersion::DispersionModel::NAMES;
 }
 
 /// A scene as read from disk.

@@ -20,30 +20,15 @@ pub enum Turbulence {
     KatoLaunder(KatoLaunder),
 }
 
-impl Turbulence {
-    pub const NAMES: [&'static str; 4] =
-        ["realizable_ke", "standard_ke", "kato_launder", "laminar"];
+crate::registry!(Turbulence, "turbulence model", [
+    "realizable_ke" => Turbulence::RealizableKe(RealizableKe::default()),
+    "standard_ke" => Turbulence::StandardKe(StandardKe::default()),
+    "kato_launder" => Turbulence::KatoLaunder(KatoLaunder::default()),
+    "laminar" => Turbulence::Laminar,
+    "none" => Turbulence::Laminar,
+]);
 
-    pub fn from_name(name: &str) -> Result<Self, String> {
-        match name {
-            "realizable_ke" => Ok(Turbulence::RealizableKe(RealizableKe::default())),
-            "standard_ke" => Ok(Turbulence::StandardKe(StandardKe::default())),
-            "kato_launder" => Ok(Turbulence::KatoLaunder(KatoLaunder::default())),
-            "laminar" | "none" => Ok(Turbulence::Laminar),
-            other => Err(format!(
-                "unknown turbulence model '{other}'; valid: {}",
-                Self::NAMES.join(", ")
-            )),
-        }
-    }
-    pub fn name(&self) -> &'static str {
-        match self {
-            Turbulence::Laminar => "laminar",
-            Turbulence::RealizableKe(_) => "realizable_ke",
-            Turbulence::StandardKe(_) => "standard_ke",
-            Turbulence::KatoLaunder(_) => "kato_launder",
-        }
-    }
+impl Turbulence {
     pub fn is_laminar(&self) -> bool {
         matches!(self, Turbulence::Laminar)
     }

@@ -18,8 +18,6 @@ pub use gidaspow::Gidaspow;
 pub use parcel::Parcel;
 pub use schiller_naumann::{cd_zhao2016, SchillerNaumann};
 
-use crate::coupling::error::CouplingError;
-
 /// Air properties (docs/design.md §3: rho 1.225 kg/m^3, mu 1.79e-5 Pa s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FluidProps {
@@ -102,22 +100,15 @@ impl Default for DragModel {
     }
 }
 
+// "zhao2016" is the paper's Eqs. (5)-(7), which are Schiller-Naumann's.
+crate::registry!(DragModel, "drag law", [
+    "zhao2016" => DragModel::SchillerNaumann(SchillerNaumann),
+    "schiller_naumann" => DragModel::SchillerNaumann(SchillerNaumann),
+    "di_felice" => DragModel::DiFelice(DiFelice::default()),
+    "gidaspow" => DragModel::Gidaspow(Gidaspow),
+]);
+
 impl DragModel {
-    pub const NAMES: &'static str = "zhao2016, schiller_naumann, di_felice, gidaspow";
-
-    pub fn from_name(name: &str) -> Result<Self, CouplingError> {
-        match name {
-            "zhao2016" | "schiller_naumann" => Ok(DragModel::SchillerNaumann(SchillerNaumann)),
-            "di_felice" => Ok(DragModel::DiFelice(DiFelice::default())),
-            "gidaspow" => Ok(DragModel::Gidaspow(Gidaspow)),
-            _ => Err(CouplingError::UnknownName {
-                kind: "drag law",
-                name: name.to_string(),
-                valid: Self::NAMES,
-            }),
-        }
-    }
-
     pub fn law(&self) -> &dyn DragLaw {
         match self {
             DragModel::SchillerNaumann(l) => l,

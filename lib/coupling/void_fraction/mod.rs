@@ -145,22 +145,12 @@ impl Default for VoidFractionModel {
     }
 }
 
+crate::registry!(VoidFractionModel, "void-fraction scheme", [
+    "divided" => VoidFractionModel::Divided(Divided),
+    "diffused" => VoidFractionModel::Diffused(Diffused::default()),
+]);
+
 impl VoidFractionModel {
-    pub const NAMES: &'static str = "divided, diffused";
-
-    /// "divided" or "diffused" (with its default length scale).
-    pub fn from_name(name: &str) -> Result<Self, CouplingError> {
-        match name {
-            "divided" => Ok(VoidFractionModel::Divided(Divided)),
-            "diffused" => Ok(VoidFractionModel::Diffused(Diffused::default())),
-            _ => Err(CouplingError::UnknownName {
-                kind: "void-fraction scheme",
-                name: name.to_string(),
-                valid: Self::NAMES,
-            }),
-        }
-    }
-
     pub fn scheme(&self) -> &dyn VoidFractionScheme {
         match self {
             VoidFractionModel::Divided(s) => s,

@@ -48,23 +48,13 @@ pub enum CohesionArea {
     Sjkr,
 }
 
-impl CohesionArea {
-    pub const NAMES: [&'static str; 3] = ["hertz", "edem_linear_v1", "sjkr"];
-    pub fn from_name(s: &str) -> Result<Self, String> {
-        match s {
-            "hertz" => Ok(CohesionArea::Hertz),
-            "edem_linear_v1" => Ok(CohesionArea::EdemLinearV1),
-            "sjkr" => Ok(CohesionArea::Sjkr),
-            _ => Err(format!(
-                "unknown cohesion area '{s}'; valid: {}",
-                Self::NAMES.join(", ")
-            )),
-        }
-    }
-    pub fn name(self) -> &'static str {
-        Self::NAMES[self as usize]
-    }
+crate::registry!(CohesionArea, "cohesion area", [
+    "hertz" => CohesionArea::Hertz,
+    "edem_linear_v1" => CohesionArea::EdemLinearV1,
+    "sjkr" => CohesionArea::Sjkr,
+]);
 
+impl CohesionArea {
     /// The area [m^2] of a contact between radii `r_i` and `r_j` (`r_j = 0`: a wall) with
     /// effective radius `r_star` at overlap `delta`.
     #[inline(always)]

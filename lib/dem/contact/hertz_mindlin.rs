@@ -51,22 +51,10 @@ pub enum FrictionNormalForce {
     Net,
 }
 
-impl FrictionNormalForce {
-    pub const NAMES: [&'static str; 2] = ["contact", "net"];
-    pub fn from_name(s: &str) -> Result<Self, String> {
-        match s {
-            "contact" => Ok(FrictionNormalForce::Contact),
-            "net" => Ok(FrictionNormalForce::Net),
-            _ => Err(format!(
-                "unknown friction normal force '{s}'; valid: {}",
-                Self::NAMES.join(", ")
-            )),
-        }
-    }
-    pub fn name(self) -> &'static str {
-        Self::NAMES[self as usize]
-    }
-}
+crate::registry!(FrictionNormalForce, "friction normal force", [
+    "contact" => FrictionNormalForce::Contact,
+    "net" => FrictionNormalForce::Net,
+]);
 
 impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
     #[inline(always)]

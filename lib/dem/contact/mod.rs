@@ -76,25 +76,10 @@ pub enum CohesionKind {
     None,
 }
 
-impl CohesionKind {
-    pub const NAMES: [&'static str; 2] = ["linear_area", "none"];
-    pub fn from_name(s: &str) -> Result<Self, String> {
-        match s {
-            "linear_area" => Ok(CohesionKind::LinearArea),
-            "none" => Ok(CohesionKind::None),
-            _ => Err(format!(
-                "unknown cohesion model '{s}'; valid: {}",
-                Self::NAMES.join(", ")
-            )),
-        }
-    }
-    pub fn name(self) -> &'static str {
-        match self {
-            CohesionKind::LinearArea => "linear_area",
-            CohesionKind::None => "none",
-        }
-    }
-}
+crate::registry!(CohesionKind, "cohesion model", [
+    "linear_area" => CohesionKind::LinearArea,
+    "none" => CohesionKind::None,
+]);
 
 /// Rolling-friction model names: "cdt" (constant directional torque) or "none".
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -103,25 +88,10 @@ pub enum RollingKind {
     None,
 }
 
-impl RollingKind {
-    pub const NAMES: [&'static str; 2] = ["cdt", "none"];
-    pub fn from_name(s: &str) -> Result<Self, String> {
-        match s {
-            "cdt" => Ok(RollingKind::Cdt),
-            "none" => Ok(RollingKind::None),
-            _ => Err(format!(
-                "unknown rolling model '{s}'; valid: {}",
-                Self::NAMES.join(", ")
-            )),
-        }
-    }
-    pub fn name(self) -> &'static str {
-        match self {
-            RollingKind::Cdt => "cdt",
-            RollingKind::None => "none",
-        }
-    }
-}
+crate::registry!(RollingKind, "rolling-friction model", [
+    "cdt" => RollingKind::Cdt,
+    "none" => RollingKind::None,
+]);
 
 /// The contact model selection, plain data for the scene parser.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -162,9 +132,9 @@ impl ContactModelSpec {
         clip_attractive: bool,
     ) -> Result<Self, String> {
         Ok(ContactModelSpec {
-            normal: NormalKind::from_name(normal)?,
-            cohesion: CohesionKind::from_name(cohesion)?,
-            rolling: RollingKind::from_name(rolling)?,
+            normal: NormalKind::from_name(normal).map_err(|e| e.to_string())?,
+            cohesion: CohesionKind::from_name(cohesion).map_err(|e| e.to_string())?,
+            rolling: RollingKind::from_name(rolling).map_err(|e| e.to_string())?,
             clip_attractive,
             ..Default::default()
         })
@@ -190,18 +160,6 @@ pub enum NormalKind {
     HertzMindlin,
 }
 
-impl NormalKind {
-    pub const NAMES: [&'static str; 1] = ["hertz_mindlin"];
-    pub fn from_name(s: &str) -> Result<Self, String> {
-        match s {
-            "hertz_mindlin" => Ok(NormalKind::HertzMindlin),
-            _ => Err(format!(
-                "unknown contact model '{s}'; valid: {}",
-                Self::NAMES.join(", ")
-            )),
-        }
-    }
-    pub fn name(self) -> &'static str {
-        "hertz_mindlin"
-    }
-}
+crate::registry!(NormalKind, "contact model", [
+    "hertz_mindlin" => NormalKind::HertzMindlin,
+]);

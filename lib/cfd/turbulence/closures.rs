@@ -1,4 +1,18 @@
-//! Model constants and source terms of the k-epsilon closures.
+//! Model constants and source terms of the k-epsilon closures (`[air] turbulence`).
+//!
+//! Formula: nu_t = C_mu k^2 / eps; dk/dt + div(u k) = div((nu + nu_t/sigma_k) grad k) + P_k - eps;
+//! deps/dt + div(u eps) = div((nu + nu_t/sigma_eps) grad eps) + S_eps, with, per closure:
+//! - standard (Launder & Spalding 1974, "The numerical computation of turbulent flows", Comput.
+//!   Methods Appl. Mech. Eng. 3, 269-289): P_k = nu_t S^2, S_eps = C1 eps/k P_k - C2 eps^2/k,
+//!   C_mu 0.09, C1 1.44, C2 1.92, sigma_k 1.0, sigma_eps 1.3;
+//! - Kato-Launder (1993, Proc. 9th Symp. Turbulent Shear Flows): P_k = nu_t S Omega, else the
+//!   standard model;
+//! - realizable (Shih, Liou, Shabbir, Yang & Zhu 1995, Comput. Fluids 24(3), 227-238; the
+//!   paper's Table 2): C_mu = 1/(A0 + A_s k U*/eps), A0 4.04, S_eps = C1 S eps - C2 eps^2/(k +
+//!   sqrt(nu eps)), C1 = max(0.43, eta/(eta + 5)), eta = S k/eps, C2 1.9, sigma_k 1.0, sigma_eps 1.2.
+//! Defaults: realizable, as the paper. Restrictions: high-Reynolds-number forms, used with the
+//! log-law wall functions of `wall.rs` (the first cell centre in the log layer); all three give
+//! a weaker near-roof recirculation than the wind tunnel's -0.4 (docs/verification.md).
 
 /// Cell-centred velocity gradient in the x-z plane [1/s].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

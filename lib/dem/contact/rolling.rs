@@ -1,4 +1,14 @@
-//! Rolling-friction models.
+//! Rolling-friction models (`[dem] rolling`).
+//!
+//! Formula: the constant directional torque of Ai et al. (2011, "Assessment of rolling
+//! resistance models in discrete element simulations", Powder Technol. 206, 269-282, model A;
+//! EDEM's "Standard Rolling Friction", LIGGGHTS `rolling_friction cdt`):
+//! tau_i = -mu_r |F_n| R_i w_rel/|w_rel| on i and +mu_r |F_n| R_j w_rel/|w_rel| on j, with
+//! w_rel = w_i - w_j and F_n the normal force the scene's `friction_normal_force` names.
+//! Defaults: mu_r from the materials library, 0.05 snow-snow and 0.1 snow-concrete (the
+//! paper's Table 1). Restrictions: a torque of constant size has no rest state of its own; the
+//! one-step cap below gives it one (a static resistance below the rate it can stop in one step),
+//! and it carries no elastic rolling spring, so a resting grain does not store rolling energy.
 
 use crate::dem::vec3::{norm, scale, V3};
 

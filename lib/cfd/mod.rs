@@ -36,8 +36,10 @@ pub mod linear;
 mod momentum;
 mod pcorr;
 pub mod pressure;
+pub mod roof_flow;
 pub mod solver;
 pub mod state;
+pub mod steady_monitor;
 pub mod turbulence;
 
 pub use api::{atmospheric_solver, solve_steady, solve_steady_with};

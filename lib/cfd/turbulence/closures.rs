@@ -10,6 +10,7 @@
 //! - realizable (Shih, Liou, Shabbir, Yang & Zhu 1995, Comput. Fluids 24(3), 227-238; the
 //!   paper's Table 2): C_mu = 1/(A0 + A_s k U*/eps), A0 4.04, S_eps = C1 S eps - C2 eps^2/(k +
 //!   sqrt(nu eps)), C1 = max(0.43, eta/(eta + 5)), eta = S k/eps, C2 1.9, sigma_k 1.0, sigma_eps 1.2.
+//!
 //! Defaults: realizable, as the paper. Restrictions: high-Reynolds-number forms, used with the
 //! log-law wall functions of `wall.rs` (the first cell centre in the log layer); all three give
 //! a weaker near-roof recirculation than the wind tunnel's -0.4 (docs/verification.md).

@@ -95,14 +95,8 @@ fn circles_in(lib: &Path) -> (Edges, BTreeSet<Vec<String>>) {
     let mut edges: Edges = BTreeMap::new();
     for (m, f) in &modules {
         let text = std::fs::read_to_string(f).unwrap();
-        // A mod.rs's own `super` is its parent: treat it as the module `m` itself.
-        let me: Vec<String> = if f.ends_with("mod.rs") {
-            let mut v = m.clone();
-            v.push("mod".into());
-            v
-        } else {
-            m.clone()
-        };
+        // `super` of lib/a/b.rs and of lib/a/b/mod.rs is the same module, a.
+        let me = m.clone();
         for r in references(&text, &me) {
             if let Some(t) = resolve(&r) {
                 if t != *m && !is_prefix(&t, m) && !is_prefix(m, &t) {

@@ -178,17 +178,14 @@ fn dry_run(
             }
             r.path()
         }
-        Some(p) => {
-            let r = CheckpointReader::open(p, &[Stage::Couple])?;
-            r.require_keys(scene, Scope::Run)?;
-            Some(PathBuf::from(p))
-        }
+        Some(p) => Some(PathBuf::from(p)),
     };
+    // The restart it would take: of the run's keys (auto has checked that already), and its time.
     let t0 = match &from {
         Some(p) => {
             let r = CheckpointReader::open(p, &[Stage::Couple])?;
-            let c: snowdrift::checkpoint::Clock = r.restore()?;
-            c.time_s
+            r.require_keys(scene, Scope::Run)?;
+            r.restore::<snowdrift::checkpoint::Clock>()?.time_s
         }
         None => 0.0,
     };

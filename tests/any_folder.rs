@@ -7,40 +7,24 @@ use snowdrift::checkpoint::{restore_dem, CheckpointReader, Stage};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::stages::{run_in, tiny_scene_text};
 
-/// The quick scene shrunk to a 0.12 m roof with 8 mm of snow and 5 ms of coupled time;
-/// `materials` is the `[materials]` table's body, if any.
+/// The tiny scene with `materials` as its `[materials]` table's body, if any.
 fn tiny_scene(materials: Option<&str>) -> String {
-    let quick = std::fs::read_to_string(root().join("pipelines/quick.toml")).unwrap();
-    let mut text = quick
-        .replace("name = \"quick\"", "name = \"tiny-anywhere\"")
-        .replace("lower_roof_length_m = 0.9", "lower_roof_length_m = 0.12")
-        .replace("initial_depth_m = 0.02", "initial_depth_m = 0.008")
-        .replace("bin_width_m = 0.03", "bin_width_m = 0.02")
-        .replace("end_time_s = 0.015", "end_time_s = 0.005");
-    if let Some(m) = materials {
-        text = text.replace("[geometry]", &format!("[materials]\n{m}\n\n[geometry]"));
+    let t = tiny_scene_text("tiny-anywhere", &[]);
+    match materials {
+        Some(m) => t.replace("[geometry]", &format!("[materials]\n{m}\n\n[geometry]")),
+        None => t,
     }
-    text
 }
 
 fn run(bin: &Path, cwd: &Path, args: &[&str]) -> (i32, String) {
-    let out = Command::new(bin)
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .unwrap_or_else(|e| panic!("{}: {e}", bin.display()));
-    (
-        out.status.code().unwrap_or(-1),
-        format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        ),
-    )
+    run_in(bin, Some(cwd), args)
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// `cargo install --path .` into `prefix`, building in a target folder of its own (the test's

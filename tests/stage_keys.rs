@@ -6,6 +6,13 @@
 use snowdrift::scene::{Scene, Scope};
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+mod common;
+use common::stages::{run, tiny_scene_text};
+
+fn scene_text(edits: &[(&str, &str)]) -> String {
+    tiny_scene_text("tiny-keys", edits)
+}
 use std::time::SystemTime;
 
 const MESH: &str = env!("CARGO_BIN_EXE_snowdrift-mesh");
@@ -15,35 +22,6 @@ const PROFILE: &str = env!("CARGO_BIN_EXE_snowdrift-profile");
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The quick scene on a 0.12 m roof with 8 mm of snow and 5 ms of coupled time, with `edits`
-/// (old, new) applied to its text.
-fn scene_text(edits: &[(&str, &str)]) -> String {
-    let mut t = std::fs::read_to_string(root().join("pipelines/quick.toml"))
-        .unwrap()
-        .replace("name = \"quick\"", "name = \"tiny-keys\"")
-        .replace("lower_roof_length_m = 0.9", "lower_roof_length_m = 0.12")
-        .replace("initial_depth_m = 0.02", "initial_depth_m = 0.008")
-        .replace("bin_width_m = 0.03", "bin_width_m = 0.02")
-        .replace("end_time_s = 0.015", "end_time_s = 0.005");
-    for (a, b) in edits {
-        assert!(t.contains(a), "{a}");
-        t = t.replace(a, b);
-    }
-    t
-}
-
-fn run(bin: &str, args: &[&str]) -> (i32, String) {
-    let out = Command::new(bin).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        ),
-    )
 }
 
 fn tmp(tag: &str) -> PathBuf {

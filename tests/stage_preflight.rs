@@ -6,43 +6,18 @@
 //! off a terminal: progress lines every `--log-every` seconds, none with `--quiet`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::Instant;
+
+mod common;
+use common::stages::{run, tiny_scene_text};
+
+fn scene_text(edits: &[(&str, &str)]) -> String {
+    tiny_scene_text("tiny-preflight", edits)
+}
 
 const MESH: &str = env!("CARGO_BIN_EXE_snowdrift-mesh");
 const SETTLE: &str = env!("CARGO_BIN_EXE_snowdrift-settle");
 const COUPLE: &str = env!("CARGO_BIN_EXE_snowdrift-couple");
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn scene_text(edits: &[(&str, &str)]) -> String {
-    let mut t = std::fs::read_to_string(root().join("pipelines/quick.toml"))
-        .unwrap()
-        .replace("name = \"quick\"", "name = \"tiny-preflight\"")
-        .replace("lower_roof_length_m = 0.9", "lower_roof_length_m = 0.12")
-        .replace("initial_depth_m = 0.02", "initial_depth_m = 0.008")
-        .replace("bin_width_m = 0.03", "bin_width_m = 0.02")
-        .replace("end_time_s = 0.015", "end_time_s = 0.005");
-    for (a, b) in edits {
-        assert!(t.contains(a), "{a}");
-        t = t.replace(a, b);
-    }
-    t
-}
-
-fn run(bin: &str, args: &[&str]) -> (i32, String) {
-    let out = Command::new(bin).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        ),
-    )
-}
 
 struct Case {
     dir: PathBuf,

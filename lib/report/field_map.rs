@@ -134,8 +134,7 @@ pub fn write_field_map(map: &FieldMap, stem: &Path) -> Result<Written, ReportErr
         hi: range.1,
         levels: map.levels.max(2),
     };
-    let size = canvas_size(map, view);
-    let plot = plot_area_px(map, size);
+    let (size, plot) = layout(map, view);
     let patches = if map.interpolate {
         raster_patches(map, nx, nz, view, plot, &bands)
     } else {
@@ -168,21 +167,32 @@ fn layout_overhead(map: &FieldMap, view: View) -> (u32, u32) {
     measured.unwrap_or((240, 120))
 }
 
-/// The canvas: the given size, or with `equal_aspect` its width and the height that gives the
-/// plot equal scales.
-pub fn canvas_size(map: &FieldMap, view: View) -> (u32, u32) {
-    if !map.equal_aspect {
-        return map.size;
-    }
+/// The canvas and the plot inside it: the given size, or with `equal_aspect` its width and
+/// the height that gives the plot equal scales. The layout's overhead (caption, labels,
+/// margins, colour bar) is measured once: it does not depend on the canvas height.
+fn layout(map: &FieldMap, view: View) -> ((u32, u32), (u32, u32)) {
     let (ow, oh) = layout_overhead(map, view);
-    let pw = map.size.0.saturating_sub(ow).max(50) as f64;
-    let aspect = (view.1 .1 - view.1 .0) / (view.0 .1 - view.0 .0);
-    (map.size.0, oh + (pw * aspect).round().max(50.0) as u32)
+    let pw = map.size.0.saturating_sub(ow).max(50);
+    let canvas = if map.equal_aspect {
+        let aspect = (view.1 .1 - view.1 .0) / (view.0 .1 - view.0 .0);
+        (
+            map.size.0,
+            oh + (pw as f64 * aspect).round().max(50.0) as u32,
+        )
+    } else {
+        map.size
+    };
+    (canvas, (pw, canvas.1.saturating_sub(oh).max(1)))
 }
 
-/// The plot's own pixels for `map` over `view` (its canvas as `canvas_size` makes it).
+/// The canvas `write_field_map` draws `map` over `view` on.
+pub fn canvas_size(map: &FieldMap, view: View) -> (u32, u32) {
+    layout(map, view).0
+}
+
+/// The plot's own pixels for `map` over `view`.
 pub fn plot_pixels(map: &FieldMap, view: View) -> (u32, u32) {
-    plot_area_px(map, canvas_size(map, view))
+    layout(map, view).1
 }
 
 /// The value the map draws at (x, z) [m]: bilinear between fluid cell centres, `None` in a
@@ -190,20 +200,6 @@ pub fn plot_pixels(map: &FieldMap, view: View) -> (u32, u32) {
 pub fn sample_at(map: &FieldMap, x: f64, z: f64) -> Option<f64> {
     let (nx, nz) = validate(map).ok()?;
     sample(map, nx, nz, x, z)
-}
-
-/// The plot's own pixels on a canvas of `size`.
-fn plot_area_px(map: &FieldMap, size: (u32, u32)) -> (u32, u32) {
-    let fake = FieldMap {
-        size,
-        equal_aspect: false,
-        ..map.clone()
-    };
-    let (ow, oh) = layout_overhead(&fake, ((0.0, 1.0), (0.0, 1.0)));
-    (
-        size.0.saturating_sub(ow).max(1),
-        size.1.saturating_sub(oh).max(1),
-    )
 }
 
 /// Index of the interval of `faces` holding `x`, clamped.

@@ -56,6 +56,18 @@ struct LogLines {
     state: Mutex<(Option<u64>, Instant, String)>,
 }
 
+impl LogLines {
+    fn new(what: &str, every_s: f64) -> Self {
+        let now = Instant::now();
+        LogLines {
+            what: what.into(),
+            every_s,
+            start: now,
+            state: Mutex::new((None, now, String::new())),
+        }
+    }
+}
+
 /// A progress display for a known amount of work (steps, snapshots, runs).
 pub struct Progress {
     bar: ProgressBar,
@@ -70,12 +82,7 @@ impl Progress {
         let terminal = std::io::stderr().is_terminal();
         let mut p = Self::with_visibility(len, what, !quiet && terminal);
         if !quiet && !terminal && log_every() > 0.0 {
-            p.log = Some(LogLines {
-                what: what.into(),
-                every_s: log_every(),
-                start: Instant::now(),
-                state: Mutex::new((None, Instant::now(), String::new())),
-            });
+            p.log = Some(LogLines::new(what, log_every()));
         }
         p
     }
@@ -83,12 +90,7 @@ impl Progress {
     /// Log lines every `every_s` seconds whatever stderr is (tests, forced logging).
     pub fn logging(len: u64, what: &str, every_s: f64) -> Self {
         let mut p = Self::with_visibility(len, what, false);
-        p.log = Some(LogLines {
-            what: what.into(),
-            every_s,
-            start: Instant::now(),
-            state: Mutex::new((None, Instant::now(), String::new())),
-        });
+        p.log = Some(LogLines::new(what, every_s));
         p
     }
 
@@ -113,6 +115,11 @@ impl Progress {
 
     pub fn is_hidden(&self) -> bool {
         self.bar.is_hidden()
+    }
+    /// Whether anything is shown (a bar or log lines): callers skip building a status nobody
+    /// reads.
+    pub fn is_shown(&self) -> bool {
+        !self.bar.is_hidden() || self.log.is_some()
     }
     pub fn inc(&self, n: u64) {
         self.bar.inc(n);

@@ -97,15 +97,17 @@ pub fn solve_monitored_with(
             if res_ok && residual_ok_at.is_none() {
                 residual_ok_at = Some(r.iteration);
             }
-            bar.set_message(&format!(
-                "residuals mass {:.1e} u {:.1e} w {:.1e} k {:.1e} eps {:.1e} (tolerance {tol:.0e}); {}",
-                r.mass,
-                r.u,
-                r.w,
-                r.k,
-                r.eps,
-                if steady { "steady" } else { "not yet steady" }
-            ));
+            if bar.is_shown() {
+                bar.set_message(&format!(
+                    "residuals mass {:.1e} u {:.1e} w {:.1e} k {:.1e} eps {:.1e} (tolerance {tol:.0e}); {}",
+                    r.mass,
+                    r.u,
+                    r.w,
+                    r.k,
+                    r.eps,
+                    if steady { "steady" } else { "not yet steady" }
+                ));
+            }
             bar.set_position(r.iteration as u64);
             steady && (stop_when_steady || res_ok)
         })

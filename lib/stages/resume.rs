@@ -47,22 +47,31 @@ pub fn peek(
     scope: Scope,
     prefix: &str,
 ) -> Result<AutoResume, StageError> {
+    Ok(inspect(ls, dir, stage, scope, prefix)?.0)
+}
+
+/// The decision for the newest restart `<prefix>-*.h5` of `dir`, with the refusal that makes
+/// it `Superseded` (the differing keys, for the log).
+fn inspect(
+    ls: &LoadedScene,
+    dir: &Path,
+    stage: Stage,
+    scope: Scope,
+    prefix: &str,
+) -> Result<(AutoResume, Option<CheckpointError>), StageError> {
     let Some(latest) = latest_in(dir, prefix) else {
-        return Ok(AutoResume::Fresh);
+        return Ok((AutoResume::Fresh, None));
     };
     let r = CheckpointReader::open(&latest, &[stage])?;
     match r.require_keys(ls, scope) {
-        Ok(()) => Ok(AutoResume::From(latest)),
-        Err(CheckpointError::WrongKeys { .. } | CheckpointError::WrongScene { .. }) => {
-            Ok(AutoResume::Superseded(aside_folder(dir, &r, scope)))
+        Ok(()) => Ok((AutoResume::From(latest), None)),
+        Err(e @ (CheckpointError::WrongKeys { .. } | CheckpointError::WrongScene { .. })) => {
+            let tag = r.scope_hash(scope).unwrap_or_else(|| r.scene_hash.clone());
+            let aside = dir.join(format!("superseded-{}", &tag[..tag.len().min(12)]));
+            Ok((AutoResume::Superseded(aside), Some(e)))
         }
         Err(e) => Err(e.into()),
     }
-}
-
-fn aside_folder(dir: &Path, r: &CheckpointReader, scope: Scope) -> PathBuf {
-    let tag = r.scope_hash(scope).unwrap_or_else(|| r.scene_hash.clone());
-    dir.join(format!("superseded-{}", &tag[..tag.len().min(12)]))
 }
 
 /// Decide `--resume auto` for the restarts `<prefix>-*.h5` of `dir`, of `stage`, whose keys of
@@ -75,30 +84,24 @@ pub fn auto(
     prefixes: &[&str],
     extra: &[&str],
 ) -> Result<AutoResume, StageError> {
-    let Some(latest) = latest_in(dir, prefixes[0]) else {
-        return Ok(AutoResume::Fresh);
+    let (decision, refusal) = inspect(ls, dir, stage, scope, prefixes[0])?;
+    let AutoResume::Superseded(aside) = &decision else {
+        return Ok(decision);
     };
-    let r = CheckpointReader::open(&latest, &[stage])?;
-    let found = match r.require_keys(ls, scope) {
-        Ok(()) => return Ok(AutoResume::From(latest)),
-        Err(e @ (CheckpointError::WrongKeys { .. } | CheckpointError::WrongScene { .. })) => e,
-        Err(e) => return Err(e.into()),
-    };
-    let aside = aside_folder(dir, &r, scope);
-    drop(r);
-    std::fs::create_dir_all(&aside).map_err(|e| StageError {
+    let io = |what: String, e: std::io::Error| StageError {
         code: 1,
-        message: format!("{}: {e}", aside.display()),
-    })?;
+        message: format!("{what}: {e}"),
+    };
+    std::fs::create_dir_all(aside).map_err(|e| io(aside.display().to_string(), e))?;
     for f in run_files(dir, prefixes, extra) {
         let to = aside.join(f.file_name().unwrap_or_default());
-        std::fs::rename(&f, &to).map_err(|e| StageError {
-            code: 1,
-            message: format!("{} -> {}: {e}", f.display(), to.display()),
-        })?;
+        std::fs::rename(&f, &to)
+            .map_err(|e| io(format!("{} -> {}", f.display(), to.display()), e))?;
     }
-    eprintln!("{found}");
-    Ok(AutoResume::Superseded(aside))
+    if let Some(e) = refusal {
+        eprintln!("{e}");
+    }
+    Ok(decision)
 }
 
 /// Print what `auto` decided, one line on stderr, whatever `--quiet` says: a batch log must show

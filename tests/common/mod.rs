@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod fall;
+pub mod stages;
 
 use snowdrift::mesh::Grid;
 

@@ -296,11 +296,13 @@ pub fn run(
         run.advance()?;
         let n = run.clock.coupling_counter;
         bar.set_position(n);
-        let rate = (run.clock.time_s - t_sim0) / started.elapsed().as_secs_f64().max(1e-9);
-        bar.set_message(&format!(
-            "t = {:.4} s, {:.2e} sim s / wall s",
-            run.clock.time_s, rate
-        ));
+        if bar.is_shown() {
+            let rate = (run.clock.time_s - t_sim0) / started.elapsed().as_secs_f64().max(1e-9);
+            bar.set_message(&format!(
+                "t = {:.4} s, {:.2e} sim s / wall s",
+                run.clock.time_s, rate
+            ));
+        }
         if n % snap_every == 0 || n == n_end {
             run.write(
                 &numbered_path(dir, SNAP, n),

@@ -160,3 +160,13 @@ fn bfs_reattachment_fine_grid() {
         assert!(xr.is_finite());
     }
 }
+
+/// k-omega SST on the same grid and inlet. Menter (1994, AIAA J. 32(8), Fig. 11) finds SST's
+/// reattachment close to Driver & Seegmiller's 6.26 H where k-epsilon falls short; accepted
+/// here within 10 % of 6.26.
+#[test]
+fn bfs_reattachment_k_omega_sst() {
+    let (xr, it, sec) = reattachment("k_omega_sst", 1.0);
+    println!("k_omega_sst (van Leer k/omega): x_r/H = {xr:.2} ({it} iterations, {sec:.1} s; Driver & Seegmiller 6.26, accepted 5.63-6.89)");
+    assert!((5.63..=6.89).contains(&xr), "x_r/H = {xr}");
+}

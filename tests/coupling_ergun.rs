@@ -186,7 +186,7 @@ fn gidaspow_reproduces_ergun() {
 #[test]
 fn ergun_pressure_drop_through_the_air_solver() {
     use snowdrift::cfd::{
-        BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence,
+        BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence, Laminar,
     };
     let t0 = std::time::Instant::now();
     let u_sup = 0.2; // m/s: Re_p = rho U d / mu = 41
@@ -248,7 +248,7 @@ fn ergun_pressure_drop_through_the_air_solver() {
             grid.clone(),
             bc,
             fluid,
-            Turbulence::Laminar,
+            Turbulence::Laminar(Laminar),
             Settings {
                 tol: 1e-9,
                 ..Default::default()

@@ -11,7 +11,7 @@
 //! in its equations (Eqs. 1, 3), then n DEM steps with the fluid forces held.
 
 use snowdrift::cfd::{
-    BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence,
+    BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence, Laminar,
 };
 use snowdrift::coupling::guard::DragGuard;
 use snowdrift::coupling::{Coupler, CouplingConfig, FluidProps, ParticleState};
@@ -260,7 +260,7 @@ impl Column {
             grid.clone(),
             bc,
             fluid,
-            Turbulence::Laminar,
+            Turbulence::Laminar(Laminar),
             Settings::default(),
         )
         .map_err(|e| e.to_string())?;

@@ -14,24 +14,37 @@ use super::linear::Stencil;
 use super::solver::CfdSolver;
 use super::state::FlowState;
 use super::turbulence::wall::{shear_coefficient, wall_epsilon, wall_production};
-use super::turbulence::{KEpsClosure, Turbulence};
+use super::turbulence::{KEpsClosure, TurbulenceModel};
 
-const K_MIN: f64 = 1e-12;
-const EPS_MIN: f64 = 1e-14;
+pub(crate) const K_MIN: f64 = 1e-12;
+pub(crate) const EPS_MIN: f64 = 1e-14;
+
+/// One cell-centred turbulence scalar for [`CfdSolver::assemble_scalar`].
+pub(crate) struct ScalarField<'a> {
+    /// The current values.
+    pub phi: &'a [f64],
+    /// The values at the start of the time step (transient).
+    pub old: &'a [f64],
+    /// The inlet's values by row, when the west side is an inlet.
+    pub inlet: Option<&'a [f64]>,
+    /// Diffusivity per cell [m^2/s].
+    pub gamma: &'a [f64],
+    /// The positivity floor.
+    pub floor: f64,
+}
+
+impl<M: KEpsClosure> TurbulenceModel<CfdSolver> for M {
+    fn transport(&self, sv: &mut CfdSolver, s: &mut FlowState, dt: Option<f64>) -> (f64, f64) {
+        sv.keps_with(s, dt, *self)
+    }
+    fn eddy_viscosity(&self, sv: &mut CfdSolver, s: &mut FlowState) {
+        sv.keps_nu_t(s, *self)
+    }
+}
 
 impl CfdSolver {
-    /// Advance k and epsilon; returns their scaled residuals.
-    pub(crate) fn solve_turbulence(&mut self, s: &mut FlowState, dt: Option<f64>) -> (f64, f64) {
-        match self.turbulence {
-            Turbulence::Laminar => (0.0, 0.0),
-            Turbulence::RealizableKe(m) => self.keps_with(s, dt, m),
-            Turbulence::StandardKe(m) => self.keps_with(s, dt, m),
-            Turbulence::KatoLaunder(m) => self.keps_with(s, dt, m),
-        }
-    }
-
     /// Walls of cell (i, k): (tangential slip speed, wall distance y, face length).
-    fn cell_walls(&self, s: &FlowState, i: usize, k: usize) -> ([(f64, f64, f64); 4], usize) {
+    pub(crate) fn cell_walls(&self, s: &FlowState, i: usize, k: usize) -> ([(f64, f64, f64); 4], usize) {
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
         let (uc, wc) = s.cell_velocity(i, k);
@@ -77,7 +90,8 @@ impl CfdSolver {
         (out, n)
     }
 
-    fn keps_with<M: KEpsClosure>(
+    /// Advance k and epsilon; returns their scaled residuals.
+    pub(crate) fn keps_with<M: KEpsClosure>(
         &mut self,
         s: &mut FlowState,
         dt: Option<f64>,
@@ -120,7 +134,16 @@ impl CfdSolver {
         let sweeps = self.settings.sweeps;
         let mut st = std::mem::take(&mut self.w.sc);
         // k equation.
-        self.assemble_scalar(s, dt, m.sigma_k(), true, &mut st);
+        self.fill_gamma(s, m.sigma_k());
+        let inlet = self.inlet_profile();
+        let f = ScalarField {
+            phi: &s.k,
+            old: &self.w.k_old,
+            inlet: inlet.map(|p| p.k.as_slice()),
+            gamma: &self.w.gamma,
+            floor: K_MIN,
+        };
+        self.assemble_scalar(s, dt, &f, &mut st);
         for c in 0..nx * nz {
             if self.grid.solid[c] {
                 continue;
@@ -137,7 +160,16 @@ impl CfdSolver {
             .for_each(|(v, &sol)| *v = if sol { 0.0 } else { v.max(K_MIN) });
         s.k = kk;
         // epsilon equation.
-        self.assemble_scalar(s, dt, m.sigma_eps(), false, &mut st);
+        self.fill_gamma(s, m.sigma_eps());
+        let inlet = self.inlet_profile();
+        let f = ScalarField {
+            phi: &s.eps,
+            old: &self.w.eps_old,
+            inlet: inlet.map(|p| p.eps.as_slice()),
+            gamma: &self.w.gamma,
+            floor: EPS_MIN,
+        };
+        self.assemble_scalar(s, dt, &f, &mut st);
         for c in 0..nx * nz {
             if self.grid.solid[c] {
                 continue;
@@ -175,28 +207,53 @@ impl CfdSolver {
         (rk, re)
     }
 
-    /// Convection-diffusion part of a cell-centred scalar equation (k if `is_k`, else epsilon).
-    fn assemble_scalar(
+    /// nu_t = C_mu k^2 / epsilon with the closure's C_mu.
+    pub(crate) fn keps_nu_t<M: KEpsClosure>(&mut self, s: &mut FlowState, m: M) {
+        self.compute_gradients(s);
+        // No cap on nu_t: the Table 2 inlet (L up to 100 m) gives nu_t of 10-400 m^2/s in the
+        // approach flow, 1e6-1e7 nu, and a cap there changes the converged solution (an earlier
+        // cap of 1e5 nu bound in half the cells and halved k over the lower roof). OpenFOAM has none.
+        for c in 0..s.nu_t.len() {
+            if self.grid.solid[c] {
+                s.nu_t[c] = 0.0;
+                continue;
+            }
+            let (k, e) = (s.k[c], s.eps[c]);
+            let cmu = m.c_mu(k, e, &self.w.grad[c]);
+            s.nu_t[c] = cmu * k * k / e.max(1e-30);
+        }
+    }
+
+    /// The inlet's profile, when the west side is an inlet.
+    pub(crate) fn inlet_profile(&self) -> Option<&super::bc::InletProfile> {
+        match &self.bc.west {
+            SideBc::Inlet(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// Diffusivity nu + nu_t / sigma of every cell into `w.gamma`.
+    fn fill_gamma(&mut self, s: &FlowState, sigma: f64) {
+        let nu = self.fluid.nu;
+        for (g, nt) in self.w.gamma.iter_mut().zip(&s.nu_t) {
+            *g = nu + nt / sigma;
+        }
+    }
+
+    /// Convection-diffusion part of a cell-centred scalar equation (k, epsilon or omega).
+    pub(crate) fn assemble_scalar(
         &self,
         s: &FlowState,
         dt: Option<f64>,
-        sigma: f64,
-        is_k: bool,
+        f: &ScalarField,
         st: &mut Stencil,
     ) {
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
-        let nu = self.fluid.nu;
         let (fu, fw) = (&self.w.fu, &self.w.fw);
-        let old = if is_k { &self.w.k_old } else { &self.w.eps_old };
-        let inlet = match &self.bc.west {
-            SideBc::Inlet(p) => Some(if is_k { &p.k } else { &p.eps }),
-            _ => None,
-        };
-        let phi = if is_k { &s.k } else { &s.eps };
+        let (phi, old, inlet, floor) = (f.phi, f.old, f.inlet, f.floor);
         let conv = self.settings.turbulence_convection;
         let blend = self.w.dc_blend;
-        let floor = if is_k { K_MIN } else { EPS_MIN };
         let fl = |i: usize, k: usize| !g.solid[i + nx * k];
         // Deferred correction phi_f(TVD) - phi_upwind on the x-face at xf[i] (between cells i-1
         // and i, both fluid) for a flux of sign `pos` (+x), and likewise on the z-face at zf[k].
@@ -238,7 +295,7 @@ impl CfdSolver {
                 g.zf[k],
             )
         };
-        let gam = |c: usize| nu + s.nu_t[c] / sigma;
+        let gam = |c: usize| f.gamma[c];
         for k in 0..nz {
             for i in 0..nx {
                 let c = i + nx * k;
@@ -307,7 +364,7 @@ impl CfdSolver {
     }
 }
 
-fn relax_and_residual(st: &mut Stencil, x: &[f64], relax: f64) -> f64 {
+pub(crate) fn relax_and_residual(st: &mut Stencil, x: &[f64], relax: f64) -> f64 {
     let r = st.scaled_residual(x);
     if relax < 1.0 {
         for c in 0..x.len() {
@@ -327,7 +384,7 @@ fn relax_and_residual(st: &mut Stencil, x: &[f64], relax: f64) -> f64 {
     r
 }
 
-fn solve_scalar(sv: &mut CfdSolver, st: &Stencil, x: &mut [f64], dt: Option<f64>, sweeps: usize) {
+pub(crate) fn solve_scalar(sv: &mut CfdSolver, st: &Stencil, x: &mut [f64], dt: Option<f64>, sweeps: usize) {
     if dt.is_none() {
         sv.w.lines.solve(st, x, sweeps);
         return;

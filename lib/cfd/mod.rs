@@ -20,7 +20,7 @@
 //!   PIMPLE-style iterations), turbulence once per step.
 //! - Pressure: symmetric variable-coefficient equation, MG-preconditioned CG with Galerkin 2x2
 //!   aggregation and a line smoother (`pressure`); a pure-Neumann problem is pinned at one cell.
-//! - Turbulence: `Turbulence::from_name` ("realizable_ke", "standard_ke", "kato_launder",
+//! - Turbulence: `Turbulence::from_name` ("realizable_ke", "standard_ke", "kato_launder", "k_omega_sst",
 //!   "laminar"); log-law wall functions on every wall (`turbulence::wall`).
 //! - Momentum source (coupling, Eq. (5)): `FlowState::source`, force per unit cell volume
 //!   e - beta*u [N/m^3] on each velocity face; beta is implicit.
@@ -32,6 +32,7 @@ pub mod convection;
 pub mod error;
 pub mod inlet;
 mod keps;
+mod sst;
 pub mod linear;
 mod momentum;
 mod pcorr;
@@ -51,4 +52,4 @@ pub use error::CfdError;
 pub use inlet::AtmosphericInlet;
 pub use solver::{CfdSolver, Coupling, Fluid, Residuals, Settings, SteadyReport, StepReport};
 pub use state::{FlowState, MomentumSource};
-pub use turbulence::Turbulence;
+pub use turbulence::{Laminar, Turbulence};

@@ -31,6 +31,7 @@ pub fn openfoam_model(model: &str) -> Option<&'static str> {
     match model {
         "realizable_ke" => Some("realizableKE"),
         "standard_ke" => Some("kEpsilon"),
+        "k_omega_sst" => Some("kOmegaSST"),
         _ => None,
     }
 }

@@ -169,8 +169,26 @@ pub(crate) struct Work {
     pub pk: Vec<f64>,
     pub grad: Vec<super::turbulence::VelocityGradient>,
     pub eps_fixed: Vec<f64>,
+    /// Per-cell diffusivity of the turbulence scalar being assembled [m^2/s].
+    pub gamma: Vec<f64>,
+    /// k-omega SST: omega now, at the step's start and on the inlet rows [1/s], the blending
+    /// F1 per cell, and the wall distance [m] (made on first use).
+    pub omega: Vec<f64>,
+    pub omega_old: Vec<f64>,
+    pub omega_in: Vec<f64>,
+    pub f1: Vec<f64>,
+    pub wall_dist: Vec<f64>,
     /// Weight of the k/epsilon deferred correction this iteration (0 = upwind, 1 = full).
     pub dc_blend: f64,
+}
+
+impl super::turbulence::TurbulenceModel<CfdSolver> for super::turbulence::Laminar {
+    fn transport(&self, _: &mut CfdSolver, _: &mut FlowState, _: Option<f64>) -> (f64, f64) {
+        (0.0, 0.0)
+    }
+    fn eddy_viscosity(&self, _: &mut CfdSolver, s: &mut FlowState) {
+        s.nu_t.iter_mut().for_each(|v| *v = 0.0);
+    }
 }
 
 /// The 2D incompressible RANS air solver on a `Grid`.
@@ -266,6 +284,12 @@ impl CfdSolver {
             pk: vec![0.0; n],
             grad: vec![Default::default(); n],
             eps_fixed: vec![0.0; n],
+            gamma: vec![0.0; n],
+            omega: vec![0.0; n],
+            omega_old: vec![0.0; n],
+            omega_in: vec![0.0; nz],
+            f1: vec![0.0; n],
+            wall_dist: Vec::new(),
             dc_blend: 1.0,
         };
         Ok(CfdSolver {
@@ -391,33 +415,13 @@ impl CfdSolver {
         }
     }
 
-    /// nu_t from k, epsilon and the closure's C_mu; nu_eff = nu + nu_t.
+    /// nu_t from the turbulence model; nu_eff = nu + nu_t.
     pub fn update_nu_t(&mut self, s: &mut FlowState) {
         let nu = self.fluid.nu;
-        match self.turbulence {
-            Turbulence::Laminar => s.nu_t.iter_mut().for_each(|v| *v = 0.0),
-            Turbulence::RealizableKe(m) => self.nu_t_with(s, m),
-            Turbulence::StandardKe(m) => self.nu_t_with(s, m),
-            Turbulence::KatoLaunder(m) => self.nu_t_with(s, m),
-        }
+        let model = self.turbulence;
+        model.eddy_viscosity(self, s);
         for c in 0..s.nu_t.len() {
             self.w.nu_eff[c] = nu + s.nu_t[c];
-        }
-    }
-
-    fn nu_t_with<M: super::turbulence::KEpsClosure>(&mut self, s: &mut FlowState, m: M) {
-        self.compute_gradients(s);
-        // No cap on nu_t: the Table 2 inlet (L up to 100 m) gives nu_t of 10-400 m^2/s in the
-        // approach flow, 1e6-1e7 nu, and a cap there changes the converged solution (an earlier
-        // cap of 1e5 nu bound in half the cells and halved k over the lower roof). OpenFOAM has none.
-        for c in 0..s.nu_t.len() {
-            if self.grid.solid[c] {
-                s.nu_t[c] = 0.0;
-                continue;
-            }
-            let (k, e) = (s.k[c], s.eps[c]);
-            let cmu = m.c_mu(k, e, &self.w.grad[c]);
-            s.nu_t[c] = cmu * k * k / e.max(1e-30);
         }
     }
 
@@ -659,7 +663,8 @@ impl CfdSolver {
         res.mass = mass;
         res.p_iterations = pst.iterations;
         if !self.turbulence.is_laminar() {
-            let (rk, re) = self.solve_turbulence(s, dt);
+            let model = self.turbulence;
+            let (rk, re) = model.transport(self, s, dt);
             res.k = rk;
             res.eps = re;
             if let Some(i) = first_non_finite(&s.k) {

@@ -86,7 +86,7 @@ pub fn estimate(
         },
         StageEstimate {
             stage: "air x3",
-            work: "the three turbulence options compared (air-models.md)".into(),
+            work: "the four turbulence options compared (air-models.md)".into(),
             wall_s: 3.0 * fluid * m.air_steady_s_per_fluid_cell,
         },
         StageEstimate {

@@ -35,3 +35,10 @@ pub fn wall_epsilon(k: f64, y: f64) -> f64 {
 pub fn wall_production(tau_over_rho: f64, k: f64, y: f64) -> f64 {
     tau_over_rho * C_MU_WALL.powf(0.25) * k.max(0.0).sqrt() / (KAPPA * y)
 }
+
+/// omega in a wall-adjacent cell, epsilon / (C_mu k) = k^(1/2) / (C_mu^(1/4) kappa y): the
+/// log-law value, consistent with [`wall_epsilon`].
+#[inline]
+pub fn wall_omega(k: f64, y: f64) -> f64 {
+    k.max(0.0).sqrt() / (C_MU_WALL.powf(0.25) * KAPPA * y)
+}

@@ -171,3 +171,34 @@ fn dry_run_prints_cells_and_writes_nothing() {
     );
     assert!(!d.join("mesh.h5").exists());
 }
+
+/// Issue 26, bad input: an inflow whose insertion box (x0 - 0.25 H .. x0, 1.1-1.3 H) would
+/// start outside the domain or reach above it is refused before any work, naming the key;
+/// the same geometry without inflow (input mode 1) is accepted.
+#[test]
+fn inflow_box_outside_the_domain_is_refused_by_key() {
+    let inflow = |text: String| {
+        text.replace("input_mode = 1", "input_mode = 2\ninflow_rate_per_s = 5000.0")
+    };
+    // Windward wall at 0.05 m: the box would start at 0.05 - 0.075 m.
+    let near = quick_text().replace("lower_roof_x_m = 1.5", "lower_roof_x_m = 0.05");
+    let d = tmpdir("inflow-x");
+    let (code, err) = run_mesh(&d, &inflow(near.clone()));
+    assert_eq!(code, 2, "stderr: {err}");
+    assert!(
+        err.contains("geometry.lower_roof_x_m") && err.contains("0.05") && err.contains("0.075"),
+        "key, value and limit named: {err}"
+    );
+    assert!(!d.join("mesh.h5").exists());
+    let d = tmpdir("inflow-x-mode1");
+    let (code, err) = run_mesh(&d, &near);
+    assert_eq!(code, 0, "input mode 1 has no box: {err}");
+    // A domain lower than the box's top (1.3 x 0.3 m = 0.39 m); the higher roof 0.35 m fits.
+    let low = quick_text()
+        .replace("domain_height_m = 2.5", "domain_height_m = 0.38")
+        .replace("higher_roof_height_m = 0.6", "higher_roof_height_m = 0.35");
+    let d = tmpdir("inflow-z");
+    let (code, err) = run_mesh(&d, &inflow(low));
+    assert_eq!(code, 2, "stderr: {err}");
+    assert!(err.contains("geometry.domain_height_m") && err.contains("0.39"), "{err}");
+}

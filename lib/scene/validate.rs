@@ -304,6 +304,42 @@ fn rules_of(s: &Scene, c: &Checker) -> Result<(), SceneError> {
         },
         "must be 0 in input mode 1 and > 0 in modes 2 and 3 [1/s]",
     )?;
+    {
+        // With inflow (input modes 2 and 3) the insertion box (coupling::inflow::insertion_box)
+        // must lie inside the domain and hold the largest parcel in z.
+        let no_inflow = cp.input_mode == 1;
+        let h = g.lower_roof_height_m;
+        let ([x_lo, _, _], [_, _, z_hi]) =
+            crate::coupling::inflow::insertion_box(g.lower_roof_x_m, h, g.span_m);
+        c.range(
+            "geometry.lower_roof_x_m",
+            g.lower_roof_x_m,
+            no_inflow || x_lo >= 0.0,
+            format!(
+                "must be at least 0.25 geometry.lower_roof_height_m ({:.4} m) in input modes 2 and 3: \
+                 the inflow's insertion box lies upwind of the windward wall from x0 - 0.25 H",
+                0.25 * h
+            ),
+        )?;
+        c.range(
+            "geometry.domain_height_m",
+            g.domain_height_m,
+            no_inflow || z_hi <= g.domain_height_m,
+            format!(
+                "must be at least 1.3 geometry.lower_roof_height_m ({z_hi:.4} m) in input modes 2 \
+                 and 3: the top of the inflow's insertion box"
+            ),
+        )?;
+        c.range(
+            "geometry.lower_roof_height_m",
+            h,
+            no_inflow || 0.2 * h >= d_max,
+            format!(
+                "must be at least 5 times the largest parcel ({d_max} m) in input modes 2 and 3: \
+                 the inflow's insertion box is 0.2 H tall"
+            ),
+        )?;
+    }
     c.range(
         "settle.initial_depth_m",
         st.initial_depth_m,

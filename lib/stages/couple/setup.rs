@@ -41,13 +41,12 @@ impl CoupledRun {
         let [x0, _, _] = mesh::building_x(s);
         let h = s.geometry.lower_roof_height_m;
         let d = dem_setup::diameters(s);
-        // Snowfall enters just upwind of the windward edge, above the roof: the wind carries it
-        // onto the lower roof (Sect. 4.5, cases 3-4: "inputted at the front of the lower roof").
+        let (box_min, box_max) = insertion_box(x0, h, s.geometry.span_m);
         InflowParams {
             // Parcels of l d, each for l^3 grains (dem::coarse_grain).
             rate_per_s: dem_setup::coarse_grain(s).parcels_for(s.couple.inflow_rate_per_s),
-            box_min: [x0 - 0.25 * h, 0.0, 1.1 * h],
-            box_max: [x0, s.geometry.span_m, 1.3 * h],
+            box_min,
+            box_max,
             d_mean_m: d.mean_m,
             d_std_m: d.std_m,
             d_trunc_sigma: s.particles.truncation_sigma,

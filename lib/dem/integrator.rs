@@ -19,8 +19,8 @@ use rayon::prelude::*;
 
 use super::blowup::{BlowupError, BlowupLimits, KeMonitor};
 use super::contact::{
-    CdtRolling, CohesionKind, ContactModelSpec, HertzMindlin, JkrCohesion, LinearCohesion,
-    NoCohesion, NoRolling, RollingKind,
+    CdtRolling, CohesionLaw, ContactModelSpec, HertzMindlin, NoRolling, RollingKind, RollingLaw,
+    WithCohesionLaw,
 };
 use super::forces::{compute_forces, half_kick, FusedKick, KickSummary, OverlapPeak};
 use super::implicit::{DampingBlock, DampingFactor};
@@ -360,51 +360,23 @@ impl World {
         self.ke_buf.resize(self.particles.len(), 0.0);
         self.damp_sum
             .resize(self.particles.len(), DampingBlock::default());
-        macro_rules! run {
-            ($c:expr, $r:expr) => {{
-                let law = HertzMindlin {
-                    cohesion: $c,
-                    rolling: $r,
-                    clip_attractive: spec.clip_attractive,
-                    friction_normal_force: spec.friction_normal_force,
-                };
-                compute_forces(
-                    &law,
-                    &mut self.particles,
-                    &mut self.nl,
-                    &self.walls,
-                    &mut self.wall_hist,
-                    &self.materials,
-                    &self.config.domain,
-                    dt,
-                    if kick {
-                        Some(FusedKick { h: 0.5 * dt, g })
-                    } else {
-                        None
-                    },
-                    dt_implicit,
-                    &mut self.damp_sum,
-                    &mut self.ke_buf,
-                )
-            }};
-        }
-        // Dispatch once per evaluation into a monomorphised kernel: one arm per cohesion law,
-        // and inside it one per rolling law, so a new law of either family is one line.
-        macro_rules! with_rolling {
-            ($c:expr) => {
-                match spec.rolling {
-                    RollingKind::Cdt => run!($c, CdtRolling),
-                    RollingKind::None => run!($c, NoRolling),
-                }
-            };
-        }
-        match spec.cohesion {
-            CohesionKind::LinearArea => with_rolling!(LinearCohesion {
-                area: spec.cohesion_area,
-            }),
-            CohesionKind::Jkr => with_rolling!(JkrCohesion),
-            CohesionKind::None => with_rolling!(NoCohesion),
-        }
+        let kernel = ForceKernel {
+            spec,
+            particles: &mut self.particles,
+            nl: &mut self.nl,
+            walls: &self.walls,
+            wall_hist: &mut self.wall_hist,
+            materials: &self.materials,
+            domain: &self.config.domain,
+            dt,
+            kick: kick.then_some(FusedKick { h: 0.5 * dt, g }),
+            dt_implicit,
+            damp_sum: &mut self.damp_sum,
+            ke: &mut self.ke_buf,
+        };
+        // Dispatch once per evaluation into a monomorphised kernel: the cohesion table
+        // (`contact::cohesion_laws!`) picks the cohesion law, the kernel the rolling law.
+        spec.cohesion.with_law(&spec, kernel)
     }
 
     /// The opening half kick and the drift, fused with the monitors so that the particle arrays
@@ -630,5 +602,56 @@ impl World {
             self.step()?;
         }
         Ok(())
+    }
+}
+
+/// One contact-force evaluation's borrows of the world, run with the scene's laws.
+struct ForceKernel<'a> {
+    spec: ContactModelSpec,
+    particles: &'a mut Particles,
+    nl: &'a mut NeighbourList,
+    walls: &'a [Wall],
+    wall_hist: &'a mut WallHistory,
+    materials: &'a MaterialTable,
+    domain: &'a Domain,
+    dt: f64,
+    kick: Option<FusedKick>,
+    dt_implicit: f64,
+    damp_sum: &'a mut [DampingBlock],
+    ke: &'a mut [f64],
+}
+
+impl ForceKernel<'_> {
+    fn with<C: CohesionLaw, R: RollingLaw>(self, cohesion: C, rolling: R) -> (OverlapPeak, KickSummary) {
+        let law = HertzMindlin {
+            cohesion,
+            rolling,
+            clip_attractive: self.spec.clip_attractive,
+            friction_normal_force: self.spec.friction_normal_force,
+        };
+        compute_forces(
+            &law,
+            self.particles,
+            self.nl,
+            self.walls,
+            self.wall_hist,
+            self.materials,
+            self.domain,
+            self.dt,
+            self.kick,
+            self.dt_implicit,
+            self.damp_sum,
+            self.ke,
+        )
+    }
+}
+
+impl WithCohesionLaw for ForceKernel<'_> {
+    type Out = (OverlapPeak, KickSummary);
+    fn run<C: CohesionLaw>(self, cohesion: C) -> Self::Out {
+        match self.spec.rolling {
+            RollingKind::Cdt => self.with(cohesion, CdtRolling),
+            RollingKind::None => self.with(cohesion, NoRolling),
+        }
     }
 }

@@ -71,23 +71,52 @@ pub trait ContactLaw: Sync + Send {
     ) -> ContactOutput;
 }
 
-/// Cohesion model names: "linear_area" (Eq. (23), F = K A through `[dem] cohesion_area`),
-/// "jkr" (JKR with the pairs' surface energy, `jkr.rs`) or "none".
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CohesionKind {
-    /// F = K A, Eq. (23) (`cohesion.rs`).
-    LinearArea,
-    /// Johnson-Kendall-Roberts with surface energy gamma (`jkr.rs`).
-    Jkr,
-    /// No attraction.
-    None,
+/// A kernel generic over the cohesion law, run with the law a [`CohesionKind`] names
+/// ([`CohesionKind::with_law`]): the dispatch happens once, the kernel is monomorphised.
+pub trait WithCohesionLaw {
+    type Out;
+    fn run<C: CohesionLaw>(self, law: C) -> Self::Out;
 }
 
-crate::registry!(CohesionKind, "cohesion model", [
-    "linear_area" => CohesionKind::LinearArea,
-    "jkr" => CohesionKind::Jkr,
-    "none" => CohesionKind::None,
-]);
+/// The cohesion-law table: a line per law gives its variant, the law made from the contact
+/// spec (its parameters), the names it is registered under and its one-line doc. The enum, the
+/// name registry and the dispatch ([`CohesionKind::with_law`]) are made from it, so a new law
+/// is its file plus one line of the table.
+macro_rules! cohesion_laws {
+    ($( $( #[doc = $doc:literal] )+ $variant:ident = |$spec:ident| $make:expr, [$($name:literal),+] );+ $(;)?) => {
+        /// Cohesion model by name (`[dem] cohesion`).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum CohesionKind {
+            $( $( #[doc = $doc] )+ $variant, )+
+        }
+
+        crate::registry!(CohesionKind, "cohesion model", [
+            $( $( $name => CohesionKind::$variant ),+ ),+
+        ]);
+
+        impl CohesionKind {
+            /// Run `kernel` with this kind's law, its parameters taken from `spec`.
+            #[inline]
+            pub fn with_law<K: WithCohesionLaw>(self, spec: &ContactModelSpec, kernel: K) -> K::Out {
+                match self {
+                    $( CohesionKind::$variant => {
+                        let $spec = spec;
+                        kernel.run($make)
+                    } )+
+                }
+            }
+        }
+    };
+}
+
+cohesion_laws! {
+    /// F = K A, Eq. (23), through `[dem] cohesion_area` (`cohesion.rs`).
+    LinearArea = |spec| LinearCohesion { area: spec.cohesion_area }, ["linear_area"];
+    /// Johnson-Kendall-Roberts with the pairs' surface energy gamma (`jkr.rs`).
+    Jkr = |_spec| JkrCohesion, ["jkr"];
+    /// No attraction.
+    None = |_spec| NoCohesion, ["none"];
+}
 
 /// Rolling-friction model names: "cdt" (constant directional torque) or "none".
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -114,15 +114,9 @@ impl CfdSolver {
                 if n == 0 {
                     self.w.pk[c] = m.production(s.nu_t[c], &self.w.grad[c]);
                 } else {
-                    let kc = s.k[c];
-                    let (mut pk, mut e) = (0.0, 0.0);
-                    for &(slip, y, _len) in &walls[..n] {
-                        let tau = shear_coefficient(nu, y, Some(kc)) * slip;
-                        pk += wall_production(tau, kc, y);
-                        e += wall_epsilon(kc, y);
-                    }
-                    self.w.pk[c] = pk / n as f64;
-                    eps_fixed[c] = (e / n as f64).max(EPS_MIN);
+                    let (pk, e) = wall_sources(nu, &walls[..n], s.k[c], wall_epsilon);
+                    self.w.pk[c] = pk;
+                    eps_fixed[c] = e.max(EPS_MIN);
                 }
             }
         }
@@ -133,32 +127,11 @@ impl CfdSolver {
         };
         let sweeps = self.settings.sweeps;
         let mut st = std::mem::take(&mut self.w.sc);
-        // k equation.
+        // k equation: P_k - (eps / k) k.
         self.fill_gamma(s, m.sigma_k());
-        let inlet = self.inlet_profile();
-        let f = ScalarField {
-            phi: &s.k,
-            old: &self.w.k_old,
-            inlet: inlet.map(|p| p.k.as_slice()),
-            gamma: &self.w.gamma,
-            floor: K_MIN,
-        };
-        self.assemble_scalar(s, dt, &f, &mut st);
-        for c in 0..nx * nz {
-            if self.grid.solid[c] {
-                continue;
-            }
-            let vol = self.grid.dx(c % nx) * self.grid.dz(c / nx);
-            st.b[c] += self.w.pk[c] * vol;
-            st.ap[c] += s.eps[c] / s.k[c].max(K_MIN) * vol;
-        }
-        let rk = relax_and_residual(&mut st, &s.k, relax);
-        let mut kk = std::mem::take(&mut s.k);
-        solve_scalar(self, &st, &mut kk, dt, sweeps);
-        kk.iter_mut()
-            .zip(&self.grid.solid)
-            .for_each(|(v, &sol)| *v = if sol { 0.0 } else { v.max(K_MIN) });
-        s.k = kk;
+        let rk = self.solve_k(s, dt, relax, sweeps, &mut st, |_, s, c| {
+            s.eps[c] / s.k[c].max(K_MIN)
+        });
         // epsilon equation.
         self.fill_gamma(s, m.sigma_eps());
         let inlet = self.inlet_profile();
@@ -205,6 +178,45 @@ impl CfdSolver {
         self.w.sc = st;
         self.w.eps_fixed = eps_fixed;
         (rk, re)
+    }
+
+    /// The k equation with the diffusivity already in `w.gamma`: convection-diffusion, the
+    /// production `w.pk` and the implicit sink `sink_rate(solver, state, cell)` k [1/s]; solved
+    /// into `s.k` (floored); returns the scaled residual.
+    pub(crate) fn solve_k(
+        &mut self,
+        s: &mut FlowState,
+        dt: Option<f64>,
+        relax: f64,
+        sweeps: usize,
+        st: &mut Stencil,
+        sink_rate: impl Fn(&CfdSolver, &FlowState, usize) -> f64,
+    ) -> f64 {
+        let nx = self.nx();
+        let f = ScalarField {
+            phi: &s.k,
+            old: &self.w.k_old,
+            inlet: self.inlet_profile().map(|p| p.k.as_slice()),
+            gamma: &self.w.gamma,
+            floor: K_MIN,
+        };
+        self.assemble_scalar(s, dt, &f, st);
+        for c in 0..s.k.len() {
+            if self.grid.solid[c] {
+                continue;
+            }
+            let vol = self.grid.dx(c % nx) * self.grid.dz(c / nx);
+            st.b[c] += self.w.pk[c] * vol;
+            st.ap[c] += sink_rate(self, s, c) * vol;
+        }
+        let rk = relax_and_residual(st, &s.k, relax);
+        let mut kk = std::mem::take(&mut s.k);
+        solve_scalar(self, st, &mut kk, dt, sweeps);
+        kk.iter_mut()
+            .zip(&self.grid.solid)
+            .for_each(|(v, &sol)| *v = if sol { 0.0 } else { v.max(K_MIN) });
+        s.k = kk;
+        rk
     }
 
     /// nu_t = C_mu k^2 / epsilon with the closure's C_mu.
@@ -362,6 +374,24 @@ impl CfdSolver {
             }
         }
     }
+}
+
+/// Production of k and the wall value of the second variable (`second(k, y)`: epsilon or
+/// omega) in a wall-adjacent cell, each averaged over its walls `(slip, y, length)`.
+pub(crate) fn wall_sources(
+    nu: f64,
+    walls: &[(f64, f64, f64)],
+    k: f64,
+    second: fn(f64, f64) -> f64,
+) -> (f64, f64) {
+    let (mut pk, mut v) = (0.0, 0.0);
+    for &(slip, y, _len) in walls {
+        let tau = shear_coefficient(nu, y, Some(k)) * slip;
+        pk += wall_production(tau, k, y);
+        v += second(k, y);
+    }
+    let n = walls.len() as f64;
+    (pk / n, v / n)
 }
 
 pub(crate) fn relax_and_residual(st: &mut Stencil, x: &[f64], relax: f64) -> f64 {

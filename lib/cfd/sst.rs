@@ -7,12 +7,12 @@
 //! in the solver's workspace for the step; the state keeps epsilon = beta* k omega.
 
 use super::bc::SideBc;
-use super::keps::{relax_and_residual, solve_scalar, ScalarField, EPS_MIN, K_MIN};
+use super::keps::{relax_and_residual, solve_scalar, wall_sources, ScalarField, EPS_MIN, K_MIN};
 use super::solver::CfdSolver;
 use super::state::FlowState;
 use super::turbulence::sst::KOmegaSst;
 use super::turbulence::TurbulenceModel;
-use super::turbulence::wall::{shear_coefficient, wall_omega, wall_production};
+use super::turbulence::wall::wall_omega;
 use super::turbulence::wall_distance::{wall_distance, WallSides};
 
 const OMEGA_MIN: f64 = 1e-12;
@@ -132,14 +132,9 @@ impl CfdSolver {
                     let pk = s.nu_t[c] * strain * strain;
                     self.w.pk[c] = m.limited_production(pk, kc, wc);
                 } else {
-                    let (mut pk, mut w) = (0.0, 0.0);
-                    for &(slip, y, _len) in &walls[..n] {
-                        let tau = shear_coefficient(nu, y, Some(kc)) * slip;
-                        pk += wall_production(tau, kc, y);
-                        w += wall_omega(kc, y);
-                    }
-                    self.w.pk[c] = pk / n as f64;
-                    omega_fixed[c] = (w / n as f64).max(OMEGA_MIN);
+                    let (pk, w) = wall_sources(nu, &walls[..n], kc, wall_omega);
+                    self.w.pk[c] = pk;
+                    omega_fixed[c] = w.max(OMEGA_MIN);
                 }
             }
         }
@@ -156,29 +151,9 @@ impl CfdSolver {
         for c in 0..nx * nz {
             self.w.gamma[c] = nu + m.blend(self.w.f1[c]).sigma_k * s.nu_t[c];
         }
-        let f = ScalarField {
-            phi: &s.k,
-            old: &self.w.k_old,
-            inlet: self.inlet_profile().map(|p| p.k.as_slice()),
-            gamma: &self.w.gamma,
-            floor: K_MIN,
-        };
-        self.assemble_scalar(s, dt, &f, &mut st);
-        for c in 0..nx * nz {
-            if self.grid.solid[c] {
-                continue;
-            }
-            let v = vol(self, c);
-            st.b[c] += self.w.pk[c] * v;
-            st.ap[c] += m.beta_star * self.w.omega[c] * v;
-        }
-        let rk = relax_and_residual(&mut st, &s.k, relax);
-        let mut kk = std::mem::take(&mut s.k);
-        solve_scalar(self, &st, &mut kk, dt, sweeps);
-        kk.iter_mut()
-            .zip(&self.grid.solid)
-            .for_each(|(v, &sol)| *v = if sol { 0.0 } else { v.max(K_MIN) });
-        s.k = kk;
+        let rk = self.solve_k(s, dt, relax, sweeps, &mut st, |sv, _, c| {
+            m.beta_star * sv.w.omega[c]
+        });
 
         // omega equation: alpha P~_k / nu_t - beta omega^2 + (1 - F1) CD.
         for c in 0..nx * nz {

@@ -82,7 +82,7 @@ estimate: build
 	@$(BIN)/snowdrift-validate estimate --scene $(SCENE) --criteria $(CRITERIA)
 
 # The no-snow air for each turbulence option, against the wind tunnel's -0.4 and, on the Case 1
-# mesh, against OpenFOAM realizableKE (committed peer results).
+# mesh, against the committed OpenFOAM results of each model (realizableKE, kEpsilon, kOmegaSST).
 $(OUT)/air/air-models.md: $(OUT)/mesh.h5 $(OUT)/keys/flow $(BIN)/snowdrift-air
 	$(BIN)/snowdrift-air --scene $(SCENE) --mesh $(OUT)/mesh.h5 -o $(OUT)/air
 

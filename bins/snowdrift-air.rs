@@ -24,7 +24,10 @@ struct Args {
     #[arg(short, long, default_value = "air")]
     output: PathBuf,
     /// Comma-separated turbulence models.
-    #[arg(long, default_value = "realizable_ke,standard_ke,kato_launder,k_omega_sst")]
+    #[arg(
+        long,
+        default_value = "realizable_ke,standard_ke,kato_launder,k_omega_sst"
+    )]
     models: String,
     /// Folder of committed OpenFOAM results (<Model>.json, <Model>_profiles.csv).
     #[arg(long, default_value = "benches/peers/openfoam/results")]

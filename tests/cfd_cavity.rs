@@ -2,7 +2,7 @@
 //! Tables I and II: max |error| <= 0.02 U_lid on both centrelines.
 
 use snowdrift::cfd::{
-    BoundaryConditions, CfdSolver, Coupling, Fluid, Settings, SideBc, Turbulence, Laminar,
+    BoundaryConditions, CfdSolver, Coupling, Fluid, Laminar, Settings, SideBc, Turbulence,
 };
 use snowdrift::mesh::Grid;
 use snowdrift::validation::ladder::{record, Rung};
@@ -63,7 +63,14 @@ fn cavity(re: f64, col: &str) -> (f64, f64) {
         max_iter: 4000,
         ..Settings::default()
     };
-    let mut sv = CfdSolver::new(grid.clone(), bc, fluid, Turbulence::Laminar(Laminar), settings).unwrap();
+    let mut sv = CfdSolver::new(
+        grid.clone(),
+        bc,
+        fluid,
+        Turbulence::Laminar(Laminar),
+        settings,
+    )
+    .unwrap();
     let mut s = sv.initial_state();
     let rep = sv.solve_steady(&mut s).unwrap();
     let last = rep.history.last().unwrap();

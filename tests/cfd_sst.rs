@@ -15,8 +15,15 @@ fn constants_reproduce_the_log_layer() {
     let kappa: f64 = 0.41;
     for set in [m.inner, m.outer] {
         let alpha = set.beta / m.beta_star - set.sigma_w * kappa * kappa / m.beta_star.sqrt();
-        println!("alpha {:.4} from the log law, {:.4} in the set", alpha, set.alpha);
-        assert!((alpha - set.alpha).abs() < 5e-3, "{alpha} against {}", set.alpha);
+        println!(
+            "alpha {:.4} from the log law, {:.4} in the set",
+            alpha, set.alpha
+        );
+        assert!(
+            (alpha - set.alpha).abs() < 5e-3,
+            "{alpha} against {}",
+            set.alpha
+        );
     }
 }
 
@@ -71,7 +78,10 @@ fn decaying_turbulence_follows_the_analytical_decay() {
     let mut sv = CfdSolver::new(
         grid,
         bc,
-        Fluid { rho: 1.2, nu: 1.5e-5 },
+        Fluid {
+            rho: 1.2,
+            nu: 1.5e-5,
+        },
         Turbulence::from_name("k_omega_sst").unwrap(),
         Settings::default(),
     )
@@ -92,7 +102,10 @@ fn decaying_turbulence_follows_the_analytical_decay() {
     let (k, w) = (s.k[14], m.omega(s.k[14], s.eps[14]));
     println!("t = 2 s: k {k:.5} (analytical {k_want:.5}), omega {w:.5} ({w_want:.5})");
     assert!((k / k_want - 1.0).abs() < 5e-3, "k {k} against {k_want}");
-    assert!((w / w_want - 1.0).abs() < 5e-3, "omega {w} against {w_want}");
+    assert!(
+        (w / w_want - 1.0).abs() < 5e-3,
+        "omega {w} against {w_want}"
+    );
     // Homogeneous: every cell alike, to the transient line solver's tolerance (1e-6 of the
     // step's initial residual, compounded over the steps).
     let spread = s.k.iter().fold(0.0f64, |a, &v| a.max((v - k).abs())) / k;

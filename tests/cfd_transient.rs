@@ -67,7 +67,9 @@ fn transient_stable_on_stepped_roof_mesh() {
 /// dp/dx = S_e - beta u0.
 #[test]
 fn momentum_source_balanced_by_pressure_gradient() {
-    use snowdrift::cfd::{BoundaryConditions, CfdSolver, InletProfile, Laminar, SideBc, Turbulence};
+    use snowdrift::cfd::{
+        BoundaryConditions, CfdSolver, InletProfile, Laminar, SideBc, Turbulence,
+    };
     let grid = Grid::uniform(40, 8, 4.0, 1.0, 0.011);
     let u0 = 2.0;
     let bc = BoundaryConditions {

@@ -186,7 +186,7 @@ fn gidaspow_reproduces_ergun() {
 #[test]
 fn ergun_pressure_drop_through_the_air_solver() {
     use snowdrift::cfd::{
-        BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence, Laminar,
+        BoundaryConditions, CfdSolver, Fluid, InletProfile, Laminar, Settings, SideBc, Turbulence,
     };
     let t0 = std::time::Instant::now();
     let u_sup = 0.2; // m/s: Re_p = rho U d / mu = 41

@@ -178,7 +178,10 @@ fn dry_run_prints_cells_and_writes_nothing() {
 #[test]
 fn inflow_box_outside_the_domain_is_refused_by_key() {
     let inflow = |text: String| {
-        text.replace("input_mode = 1", "input_mode = 2\ninflow_rate_per_s = 5000.0")
+        text.replace(
+            "input_mode = 1",
+            "input_mode = 2\ninflow_rate_per_s = 5000.0",
+        )
     };
     // Windward wall at 0.05 m: the box would start at 0.05 - 0.075 m.
     let near = quick_text().replace("lower_roof_x_m = 1.5", "lower_roof_x_m = 0.05");
@@ -200,5 +203,8 @@ fn inflow_box_outside_the_domain_is_refused_by_key() {
     let d = tmpdir("inflow-z");
     let (code, err) = run_mesh(&d, &inflow(low));
     assert_eq!(code, 2, "stderr: {err}");
-    assert!(err.contains("geometry.domain_height_m") && err.contains("0.39"), "{err}");
+    assert!(
+        err.contains("geometry.domain_height_m") && err.contains("0.39"),
+        "{err}"
+    );
 }

@@ -180,7 +180,7 @@ fn drag_guard_fires_above_the_explicit_drag_limit_and_not_below() {
 /// A laminar channel, 1 m x 0.2 m on 20 x 8 cells, uniform 1 m/s inlet, slip walls.
 fn channel() -> (snowdrift::cfd::CfdSolver, snowdrift::cfd::FlowState) {
     use snowdrift::cfd::{
-        BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence, Laminar,
+        BoundaryConditions, CfdSolver, Fluid, InletProfile, Laminar, Settings, SideBc, Turbulence,
     };
     let grid = Grid::uniform(20, 8, 1.0, 0.2, 0.02);
     let bc = BoundaryConditions {

@@ -11,7 +11,7 @@
 //! in its equations (Eqs. 1, 3), then n DEM steps with the fluid forces held.
 
 use snowdrift::cfd::{
-    BoundaryConditions, CfdSolver, Fluid, InletProfile, Settings, SideBc, Turbulence, Laminar,
+    BoundaryConditions, CfdSolver, Fluid, InletProfile, Laminar, Settings, SideBc, Turbulence,
 };
 use snowdrift::coupling::guard::DragGuard;
 use snowdrift::coupling::{Coupler, CouplingConfig, FluidProps, ParticleState};

@@ -44,7 +44,12 @@ impl<M: KEpsClosure> TurbulenceModel<CfdSolver> for M {
 
 impl CfdSolver {
     /// Walls of cell (i, k): (tangential slip speed, wall distance y, face length).
-    pub(crate) fn cell_walls(&self, s: &FlowState, i: usize, k: usize) -> ([(f64, f64, f64); 4], usize) {
+    pub(crate) fn cell_walls(
+        &self,
+        s: &FlowState,
+        i: usize,
+        k: usize,
+    ) -> ([(f64, f64, f64); 4], usize) {
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
         let (uc, wc) = s.cell_velocity(i, k);
@@ -414,7 +419,13 @@ pub(crate) fn relax_and_residual(st: &mut Stencil, x: &[f64], relax: f64) -> f64
     r
 }
 
-pub(crate) fn solve_scalar(sv: &mut CfdSolver, st: &Stencil, x: &mut [f64], dt: Option<f64>, sweeps: usize) {
+pub(crate) fn solve_scalar(
+    sv: &mut CfdSolver,
+    st: &Stencil,
+    x: &mut [f64],
+    dt: Option<f64>,
+    sweeps: usize,
+) {
     if dt.is_none() {
         sv.w.lines.solve(st, x, sweeps);
         return;

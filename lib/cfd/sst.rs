@@ -11,9 +11,9 @@ use super::keps::{relax_and_residual, solve_scalar, wall_sources, ScalarField, E
 use super::solver::CfdSolver;
 use super::state::FlowState;
 use super::turbulence::sst::KOmegaSst;
-use super::turbulence::TurbulenceModel;
 use super::turbulence::wall::wall_omega;
 use super::turbulence::wall_distance::{wall_distance, WallSides};
+use super::turbulence::TurbulenceModel;
 
 const OMEGA_MIN: f64 = 1e-12;
 
@@ -178,7 +178,10 @@ impl CfdSolver {
                 if omega_fixed[c] > 0.0 {
                     // From the updated k.
                     let (walls, n) = self.cell_walls(s, i, k);
-                    let w: f64 = walls[..n].iter().map(|&(_, y, _)| wall_omega(s.k[c], y)).sum();
+                    let w: f64 = walls[..n]
+                        .iter()
+                        .map(|&(_, y, _)| wall_omega(s.k[c], y))
+                        .sum();
                     st.fix(c, (w / n as f64).max(OMEGA_MIN));
                     continue;
                 }
@@ -193,8 +196,8 @@ impl CfdSolver {
                 };
                 st.b[c] += set.alpha * gain * v;
                 st.ap[c] += set.beta * w * v;
-                let cross = (1.0 - f1) * 2.0 * m.outer.sigma_w / w
-                    * self.gradient_dot(&s.k, &omega, i, k);
+                let cross =
+                    (1.0 - f1) * 2.0 * m.outer.sigma_w / w * self.gradient_dot(&s.k, &omega, i, k);
                 if cross >= 0.0 {
                     st.b[c] += cross * v;
                 } else {

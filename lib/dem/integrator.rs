@@ -622,7 +622,11 @@ struct ForceKernel<'a> {
 }
 
 impl ForceKernel<'_> {
-    fn with<C: CohesionLaw, R: RollingLaw>(self, cohesion: C, rolling: R) -> (OverlapPeak, KickSummary) {
+    fn with<C: CohesionLaw, R: RollingLaw>(
+        self,
+        cohesion: C,
+        rolling: R,
+    ) -> (OverlapPeak, KickSummary) {
         let law = HertzMindlin {
             cohesion,
             rolling,

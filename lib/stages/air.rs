@@ -28,7 +28,12 @@ pub use crate::cfd::roof_report::{Agreement, ModelRow, WIND_TUNNEL_MIN_U};
 pub use crate::cfd::steady_monitor::*;
 
 /// The models of the report, in order.
-pub const MODELS: [&str; 4] = ["realizable_ke", "standard_ke", "kato_launder", "k_omega_sst"];
+pub const MODELS: [&str; 4] = [
+    "realizable_ke",
+    "standard_ke",
+    "kato_launder",
+    "k_omega_sst",
+];
 
 /// A steady solve with the monitor; `stop_when_steady` ends it at the criterion, otherwise it
 /// runs until the residuals are below the tolerance and the criterion holds, or to max_iter

@@ -3,7 +3,6 @@
 //! bed settled by one is exactly the world the other continues.
 
 use crate::cli::StageError;
-use std::path::Path;
 use crate::dem::stability::{analyse, CohesiveContact, StabilityAnalysis, StabilityParams};
 use crate::dem::walls::stepped_roof;
 use crate::dem::{
@@ -12,6 +11,7 @@ use crate::dem::{
 };
 use crate::mesh::{self, Grid};
 use crate::scene::{InteractionProps, LoadedScene, MaterialLibrary, MaterialProps, Scene};
+use std::path::Path;
 
 /// Index of the particle material in the table; the wall material is 1.
 pub const PARTICLE_MATERIAL: u16 = 0;

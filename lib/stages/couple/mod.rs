@@ -334,7 +334,13 @@ pub fn run(
             last_ckpt = p.clone();
             if stopping || budget {
                 bar.finish();
-                close_out(dir, &run, t_sim0, start_counter, started.elapsed().as_secs_f64())?;
+                close_out(
+                    dir,
+                    &run,
+                    t_sim0,
+                    start_counter,
+                    started.elapsed().as_secs_f64(),
+                )?;
                 let why = if stopping {
                     "stopped by signal"
                 } else {
@@ -349,7 +355,13 @@ pub fn run(
         }
     }
     bar.finish();
-    close_out(dir, &run, t_sim0, start_counter, started.elapsed().as_secs_f64())?;
+    close_out(
+        dir,
+        &run,
+        t_sim0,
+        start_counter,
+        started.elapsed().as_secs_f64(),
+    )?;
     Ok(CoupleSummary {
         cfd_steps: run.clock.coupling_counter,
         start_time_s: t_sim0,

@@ -146,7 +146,15 @@ impl CoupledRun {
         };
         let counts = (initial, removed_before);
         let models = (dispersion, inflow);
-        let mut run = Self::assemble(ls, grid, (world, flow0, dt), clock, columns(), counts, models)?;
+        let mut run = Self::assemble(
+            ls,
+            grid,
+            (world, flow0, dt),
+            clock,
+            columns(),
+            counts,
+            models,
+        )?;
         run.flow.time = 0.0;
         run.flow.steps = 0;
         run.record(0.0, 0.0, 0.0);
@@ -208,7 +216,15 @@ impl CoupledRun {
         let removed_before = read_attr_u64(&g, "removed_before")
             .map_err(|e| r.missing("/coupling/removed_before", e))?;
         let counts = (initial, removed_before);
-        Self::assemble(ls, grid, (world, flow, dt), clock, series, counts, (dispersion, inflow))
+        Self::assemble(
+            ls,
+            grid,
+            (world, flow, dt),
+            clock,
+            series,
+            counts,
+            (dispersion, inflow),
+        )
     }
 
     /// Write the full state (stage couple) or a snapshot (stage snapshot: the same groups).

@@ -149,3 +149,15 @@ fn case1_roof_recirculation_matches_openfoam_sst() {
     assert!((row.figures.min_u_mid - peer.min_u_mid).abs() < 0.05);
     assert!((row.figures.min_u_mid + 0.4).abs() < 0.1);
 }
+
+/// The wall-cell omega is the log-law epsilon over C_mu k (the two wall treatments agree), and
+/// the cross-diffusion measure is 2 sigma_w2 / omega grad k . grad omega, floored at 1e-10.
+#[test]
+fn wall_omega_and_cross_diffusion() {
+    use snowdrift::cfd::turbulence::wall::{wall_epsilon, wall_omega};
+    let (k, y) = (0.7, 0.004);
+    assert!((0.09 * k * wall_omega(k, y) / wall_epsilon(k, y) - 1.0).abs() < 1e-12);
+    let m = KOmegaSst::default();
+    assert!((m.cd_kw(3.0, 2.0) - 2.0 * 0.856 * 3.0 / 2.0).abs() < 1e-12);
+    assert_eq!(m.cd_kw(-3.0, 2.0), 1e-10);
+}

@@ -125,11 +125,7 @@ impl CfdSolver {
                 }
             }
         }
-        let relax = if dt.is_some() {
-            1.0
-        } else {
-            self.settings.relax_turb
-        };
+        let relax = self.turbulence_relax(dt);
         let sweeps = self.settings.sweeps;
         let mut st = std::mem::take(&mut self.w.sc);
         // k equation: P_k - (eps / k) k.
@@ -238,6 +234,15 @@ impl CfdSolver {
             let (k, e) = (s.k[c], s.eps[c]);
             let cmu = m.c_mu(k, e, &self.w.grad[c]);
             s.nu_t[c] = cmu * k * k / e.max(1e-30);
+        }
+    }
+
+    /// Under-relaxation of the turbulence scalars: none in a time step.
+    pub(crate) fn turbulence_relax(&self, dt: Option<f64>) -> f64 {
+        if dt.is_some() {
+            1.0
+        } else {
+            self.settings.relax_turb
         }
     }
 

@@ -40,17 +40,20 @@ impl CfdSolver {
         }
     }
 
-    /// omega from the state's epsilon, now and at the step's start, and on the inlet rows.
-    fn load_omega(&mut self, s: &FlowState, m: &KOmegaSst) {
+    /// omega from the state's epsilon, now, at the step's start (transient only: a steady
+    /// solve has no old value), and on the inlet rows.
+    fn load_omega(&mut self, s: &FlowState, m: &KOmegaSst, transient: bool) {
         let from = |k: f64, e: f64| m.omega(k.max(K_MIN), e.max(EPS_MIN)).max(OMEGA_MIN);
         for c in 0..s.k.len() {
             let solid = self.grid.solid[c];
             self.w.omega[c] = if solid { 0.0 } else { from(s.k[c], s.eps[c]) };
-            self.w.omega_old[c] = if solid {
-                0.0
-            } else {
-                from(self.w.k_old[c], self.w.eps_old[c])
-            };
+            if transient {
+                self.w.omega_old[c] = if solid {
+                    0.0
+                } else {
+                    from(self.w.k_old[c], self.w.eps_old[c])
+                };
+            }
         }
         if let SideBc::Inlet(p) = &self.bc.west {
             for (o, (&k, &e)) in self.w.omega_in.iter_mut().zip(p.k.iter().zip(&p.eps)) {
@@ -111,7 +114,7 @@ impl CfdSolver {
         let nu = self.fluid.nu;
         self.ensure_wall_distance();
         self.compute_gradients(s);
-        self.load_omega(s, &m);
+        self.load_omega(s, &m, dt.is_some());
         // Blending, production and the wall treatment; `omega_fixed` > 0 marks a wall cell.
         let mut omega_fixed = std::mem::take(&mut self.w.eps_fixed);
         for k in 0..nz {
@@ -138,11 +141,7 @@ impl CfdSolver {
                 }
             }
         }
-        let relax = if dt.is_some() {
-            1.0
-        } else {
-            self.settings.relax_turb
-        };
+        let relax = self.turbulence_relax(dt);
         let sweeps = self.settings.sweeps;
         let mut st = std::mem::take(&mut self.w.sc);
         let vol = |sv: &CfdSolver, c: usize| sv.grid.dx(c % nx) * sv.grid.dz(c / nx);

@@ -150,12 +150,8 @@ impl CfdSolver {
             }
             if eps_fixed[c] > 0.0 {
                 // Recompute from the updated k.
-                let (walls, n) = self.cell_walls(s, c % nx, c / nx);
-                let e: f64 = walls[..n]
-                    .iter()
-                    .map(|&(_, y, _)| wall_epsilon(s.k[c], y))
-                    .sum();
-                st.fix(c, (e / n as f64).max(EPS_MIN));
+                let e = self.wall_mean(s, c % nx, c / nx, wall_epsilon);
+                st.fix(c, e.max(EPS_MIN));
                 continue;
             }
             let vol = self.grid.dx(c % nx) * self.grid.dz(c / nx);
@@ -235,6 +231,21 @@ impl CfdSolver {
             let cmu = m.c_mu(k, e, &self.w.grad[c]);
             s.nu_t[c] = cmu * k * k / e.max(1e-30);
         }
+    }
+
+    /// The mean over the walls of wall cell (i, k) of `f(k, y)` at the cell's current k (its
+    /// wall epsilon or omega).
+    pub(crate) fn wall_mean(
+        &self,
+        s: &FlowState,
+        i: usize,
+        k: usize,
+        f: fn(f64, f64) -> f64,
+    ) -> f64 {
+        let (walls, n) = self.cell_walls(s, i, k);
+        let kc = s.k[i + self.nx() * k];
+        let sum: f64 = walls[..n].iter().map(|&(_, y, _)| f(kc, y)).sum();
+        sum / n as f64
     }
 
     /// Under-relaxation of the turbulence scalars: none in a time step.

@@ -176,12 +176,7 @@ impl CfdSolver {
                 }
                 if omega_fixed[c] > 0.0 {
                     // From the updated k.
-                    let (walls, n) = self.cell_walls(s, i, k);
-                    let w: f64 = walls[..n]
-                        .iter()
-                        .map(|&(_, y, _)| wall_omega(s.k[c], y))
-                        .sum();
-                    st.fix(c, (w / n as f64).max(OMEGA_MIN));
+                    st.fix(c, self.wall_mean(s, i, k, wall_omega).max(OMEGA_MIN));
                     continue;
                 }
                 let v = vol(self, c);

@@ -162,7 +162,10 @@ fn kernel() {
         clip_attractive: false,
         friction_normal_force: Default::default(),
     };
-    let mut h = [1e-7, 0.0, 0.0];
+    let mut h = snowdrift::dem::contact::ContactHistory {
+        tangential: [1e-7, 0.0, 0.0],
+        rolling: [0.0; 3],
+    };
     let mut acc = 0.0;
     let n = 20_000_000u64;
     let t = Instant::now();

@@ -169,7 +169,14 @@ fn contact_and_cohesion_forces_scale_as_l_squared_at_the_similar_overlap() {
             dt: 1e-6,
         }
     };
-    let fz = |lw: &dyn ContactLaw, l: f64| lw.evaluate(&input(l), &pp, &mut [0.0; 3]).force_i[2];
+    let fz = |lw: &dyn ContactLaw, l: f64| {
+        lw.evaluate(
+            &input(l),
+            &pp,
+            &mut snowdrift::dem::contact::ContactHistory::default(),
+        )
+        .force_i[2]
+    };
     let cg = CoarseGrain::new(2.0).unwrap();
     assert_eq!(cg.cohesion_energy_density_factor(), 1.0);
     for l in [1.5f64, 2.0, 3.0] {

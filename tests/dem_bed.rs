@@ -256,6 +256,9 @@ fn import_rejects_inconsistent_state() {
     s.pair_contacts.id_j.push(1_000_000);
     s.pair_contacts.disp.push([0.0; 3]);
     let e = w.import_state(&s).unwrap_err();
+    assert!(e.contains("arrays differ in length"), "{e}");
+    s.pair_contacts.rolling.push([0.0; 3]);
+    let e = w.import_state(&s).unwrap_err();
     assert!(e.contains("unknown particle"), "{e}");
     let mut s = w.export_state();
     let n = s.particles.pos.len();
@@ -308,9 +311,12 @@ fn cohesive_bed_settles_at_the_stable_step() {
     assert!(rep.converged);
     assert_eq!(w.removed, 0);
     assert_eq!(b.n_particles as f64, n);
-    // A cohesive packing of monodisperse-like spheres: looser than random close packing.
-    assert!(b.solid_fraction_bulk > 0.4 && b.solid_fraction_bulk < 0.64);
-    assert!(b.coordination > 3.0);
+    // A cohesive packing that resists sliding and rolling: looser than random loose packing
+    // (about 0.55), as adhesive loose packings are (Liu, Li, Baule & Makse 2015, Soft Matter
+    // 11, 6492: down to Z = 2 and phi = 1/8 at the strongest adhesion), and held at fewer
+    // contacts than a frictional packing's 4 to 6 (walls counted here).
+    assert!(b.solid_fraction_bulk > 0.3 && b.solid_fraction_bulk < 0.55);
+    assert!(b.coordination > 2.0 && b.coordination < 4.0);
 }
 
 #[test]

@@ -7,8 +7,8 @@ mod common;
 use std::f64::consts::PI;
 
 use snowdrift::dem::contact::{
-    CohesionArea, ContactInput, ContactLaw, FrictionNormalForce, HertzMindlin, LinearCohesion,
-    NoRolling,
+    CohesionArea, ContactHistory, ContactInput, ContactLaw, FrictionNormalForce, HertzMindlin,
+    LinearCohesion, NoRolling,
 };
 use snowdrift::dem::material::{MaterialTable, PairParams};
 use snowdrift::dem::stability::{analyse, CohesiveContact, StabilityParams};
@@ -28,7 +28,7 @@ fn law(cap: FrictionNormalForce, area: CohesionArea) -> HertzMindlin<LinearCohes
 
 /// A contact at rest at overlap `delta` between two grains of radius R (`wall`: a grain on a
 /// wall), with a tangential spring stretched far past any Coulomb cap.
-fn at_rest(delta: f64, wall: bool) -> (ContactInput, V3Hist) {
+fn at_rest(delta: f64, wall: bool) -> (ContactInput, ContactHistory) {
     let m = 30.0 * 4.0 / 3.0 * PI * R.powi(3);
     let c = ContactInput {
         n: [0.0, 0.0, 1.0],
@@ -43,9 +43,14 @@ fn at_rest(delta: f64, wall: bool) -> (ContactInput, V3Hist) {
         inv_inertia_j: 0.0,
         dt: 1e-6,
     };
-    (c, [1e-3, 0.0, 0.0])
+    (
+        c,
+        ContactHistory {
+            tangential: [1e-3, 0.0, 0.0],
+            rolling: [0.0; 3],
+        },
+    )
 }
-type V3Hist = [f64; 3];
 
 fn pair(wall: bool) -> PairParams {
     *MaterialTable::zhao2016().pair(0, if wall { 1 } else { 0 })

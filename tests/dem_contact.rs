@@ -481,8 +481,9 @@ fn model_names_are_checked() {
     assert!(e.contains("linear_area") && e.contains("none"), "{e}");
     let e = ContactModelSpec::from_names("hooke", "none", "none", false).unwrap_err();
     assert!(e.contains("hertz_mindlin"), "{e}");
-    let e = ContactModelSpec::from_names("hertz_mindlin", "none", "epsd", false).unwrap_err();
-    assert!(e.contains("cdt"), "{e}");
+    assert!(ContactModelSpec::from_names("hertz_mindlin", "none", "epsd", false).is_ok());
+    let e = ContactModelSpec::from_names("hertz_mindlin", "none", "epsd2", false).unwrap_err();
+    assert!(e.contains("cdt") && e.contains("epsd"), "{e}");
 }
 
 #[test]

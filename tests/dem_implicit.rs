@@ -25,7 +25,7 @@ fn block_solve_matches_the_hand_reduced_rolling_system() {
     let inertia = 0.4 * m * r * r;
     let (c_n, c_t) = (3.0e-3, 2.5e-3);
     let mut b = DampingBlock::default();
-    b.add([0.0, 0.0, 1.0], c_n, c_t);
+    b.add([0.0, 0.0, 1.0], c_n, c_t, 0.0);
     let (fx, fz) = (1e-6, -2e-6);
     let (dv, dw) = b
         .factor(m, 1.0 / inertia, r, dt)
@@ -87,7 +87,7 @@ fn factored_kick_equals_the_assembled_block_solve() {
             1e-3 * (1.0 + k as f64),
             if k == 3 { 0.0 } else { 7e-4 * (2.0 + k as f64) },
         );
-        b.add(n, c_n, c_t);
+        b.add(n, c_n, c_t, 0.0);
         let nx = [[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]];
         for i in 0..3 {
             for j in 0..3 {
@@ -391,7 +391,7 @@ fn block_equals_the_contact_laws_own_velocity_derivative() {
         let base: [f64; 12] = [
             1e-3, -2e-3, 5e-4, 3.0, -1.0, 2.0, -4e-4, 1e-3, 2e-4, -1.0, 0.5, 1.5,
         ];
-        let eval = |s: &[f64; 12]| -> ([f64; 6], [f64; 6], [f64; 2]) {
+        let eval = |s: &[f64; 12]| -> ([f64; 6], [f64; 6], [f64; 4]) {
             let (vi, wi) = ([s[0], s[1], s[2]], [s[3], s[4], s[5]]);
             let (vj, wj) = if wall {
                 ([0.0; 3], [0.0; 3])
@@ -425,7 +425,7 @@ fn block_equals_the_contact_laws_own_velocity_derivative() {
                 inv_inertia_j: if wall { 0.0 } else { ii },
                 dt: 1e-12,
             };
-            let mut hist = [0.0; 3];
+            let mut hist = snowdrift::dem::contact::ContactHistory::default();
             let o = law.evaluate(&c, &p, &mut hist);
             let fi = o.force_i;
             (
@@ -461,7 +461,7 @@ fn block_equals_the_contact_laws_own_velocity_derivative() {
                 V3Sign::Minus => [-n[0], -n[1], -n[2]],
             };
             let mut b = DampingBlock::default();
-            b.add(nn, damping[0], damping[1]);
+            b.add(nn, damping[0], damping[1], 0.0);
             // The block as a 6 x 6 from the factor of a unit mass and inertia at dt = 1:
             // A = I + B, recovered column by column from A^-1 by the reference solver.
             let f = b.factor(1.0, 1.0, r, 1.0);

@@ -145,7 +145,11 @@ fn contact_law_normal_force_is_jkrs() {
             inv_inertia_j: 0.0,
             dt: 1e-6,
         };
-        let o = law.evaluate(&c, &p, &mut [0.0; 3]);
+        let o = law.evaluate(
+            &c,
+            &p,
+            &mut snowdrift::dem::contact::ContactHistory::default(),
+        );
         let want = parametric_at(p.e_star, rs, delta);
         assert!(
             (o.force_i[2] - want).abs() < 1e-9 * want.abs().max(1e-4),

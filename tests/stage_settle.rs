@@ -195,13 +195,19 @@ fn small_bed_settles_to_h0() {
     let surface = get("surface_mean_m");
     let coord = get("coordination");
     println!("tiny bed: surface {surface:.4} m (h0 0.008), solid fraction {:.3}, core {:.3}, coordination {coord:.2}", get("solid_fraction_bulk"), get("solid_fraction_core"));
-    // A cohesive bed settles looser than Table 3's 0.6046, so it stands somewhat above h0.
+    // A cohesive bed settles looser than Table 3's 0.6046 (under the contact-force cap as loose
+    // as an adhesive packing, 0.3-0.55: tests/dem_bed.rs), so it stands above h0, by at most
+    // 0.6046 / 0.3.
+    let phi = get("solid_fraction_bulk");
+    assert!(phi > 0.3 && phi < 0.55, "solid fraction {phi}");
     assert!(
-        surface > 0.008 && surface < 0.008 * 1.6,
+        surface > 0.008 && surface < 0.008 * 0.6046 / 0.3,
         "surface {surface}"
     );
+    // Connected: a grain of this thin bed (two to three grains deep) touches about two others
+    // or a wall, the adhesive packings' limit (tests/dem_bed.rs).
     assert!(
-        coord > 2.0,
+        coord > 1.5,
         "a settled bed is connected: coordination {coord}"
     );
     assert!(get("ke_per_particle_j") < 1e-12);

@@ -67,6 +67,13 @@ pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
         write_u64(&c, "wall_particle_id", &wc.id, "particle id")?;
         write_u32(&c, "wall_index", &wc.wall, "index of the wall")?;
         write_v3(&c, "wall_tangential", &wc.disp, "m")?;
+        write_v3(
+            &c,
+            "pair_rolling",
+            &pc.rolling,
+            "N m (rolling spring torque on i; zero without a rolling spring)",
+        )?;
+        write_v3(&c, "wall_rolling", &wc.rolling, "N m (on the particle)")?;
 
         let r = match w.root().group("rng") {
             Ok(g) => g,
@@ -178,17 +185,21 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
             .map_err(|_| hdf5::Error::from("rng/dem/seed must hold 32 bytes"))?;
         let word_pos = ((read_attr_u64(&d, "word_pos_hi")? as u128) << 64)
             | read_attr_u64(&d, "word_pos_lo")? as u128;
+        let pair_disp = read_v3(&c, "pair_tangential")?;
+        let wall_disp = read_v3(&c, "wall_tangential")?;
         Ok(DemState {
             particles,
             pair_contacts: PairContacts {
                 id_i: read_u64(&c, "pair_id_i")?,
                 id_j: read_u64(&c, "pair_id_j")?,
-                disp: read_v3(&c, "pair_tangential")?,
+                rolling: read_rolling(&c, "pair_rolling", pair_disp.len())?,
+                disp: pair_disp,
             },
             wall_contacts: WallContacts {
                 id: read_u64(&c, "wall_particle_id")?,
                 wall: read_u32(&c, "wall_index")?,
-                disp: read_v3(&c, "wall_tangential")?,
+                rolling: read_rolling(&c, "wall_rolling", wall_disp.len())?,
+                disp: wall_disp,
             },
             rng: RngState {
                 seed,
@@ -225,4 +236,14 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
         reason: e.to_string(),
     })?;
     Ok(st)
+}
+
+/// A contact group's rolling torques; absent in checkpoints written before the rolling spring
+/// existed, whose laws carried none: zeros then.
+fn read_rolling(c: &hdf5::Group, name: &str, rows: usize) -> hdf5::Result<Vec<[f64; 3]>> {
+    if c.link_exists(name) {
+        read_v3(c, name)
+    } else {
+        Ok(vec![[0.0; 3]; rows])
+    }
 }

@@ -10,7 +10,7 @@
 
 use rayon::prelude::*;
 
-use super::contact::{ContactInput, ContactLaw};
+use super::contact::{ContactHistory, ContactInput, ContactLaw};
 use super::implicit::{DampingBlock, DampingFactor};
 use super::material::{effective, MaterialTable};
 use super::neighbours::{NeighbourList, Reaction, SyncPtr, WallHistory};
@@ -80,7 +80,7 @@ struct Kernel<'a, L: ContactLaw> {
 /// Per-pair arrays written by pass 1, each slot by the task holding the pair's owner.
 #[derive(Clone, Copy)]
 struct PairSlots {
-    hist: SyncPtr<V3>,
+    hist: SyncPtr<ContactHistory>,
     touching: SyncPtr<bool>,
     reaction: SyncPtr<Reaction>,
 }
@@ -98,7 +98,7 @@ struct GatherChunk<'c> {
     vel: &'c mut [V3],
     omega: &'c mut [V3],
     ke: &'c mut [f64],
-    wall_hist: &'c mut [V3],
+    wall_hist: &'c mut [ContactHistory],
     wall_touching: &'c mut [bool],
 }
 
@@ -173,7 +173,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
                         // Contact ended (or never began): forget the history. Written only on
                         // change, as most listed pairs stay apart.
                         if *t {
-                            *slots.hist.get().add(k) = [0.0; 3];
+                            *slots.hist.get().add(k) = ContactHistory::default();
                             *slots.reaction.get().add(k) = Reaction::default();
                             *t = false;
                         }
@@ -204,7 +204,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
                     *t = true;
                     fs = add(fs, o.force_i);
                     ts = add(ts, o.torque_i);
-                    ds.add(nrm, o.damping[0], o.damping[1]);
+                    ds.add(nrm, o.damping[0], o.damping[1], o.damping[2]);
                     *slots.reaction.get().add(k) = Reaction {
                         force: [-o.force_i[0], -o.force_i[1], -o.force_i[2]],
                         torque: o.torque_j,
@@ -301,6 +301,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
                         [-r.normal[0], -r.normal[1], -r.normal[2]],
                         r.damping[0],
                         r.damping[1],
+                        r.damping[3],
                     );
                 }
             }
@@ -368,7 +369,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         q: usize,
         v: V3,
         w: V3,
-        whh: &mut [V3],
+        whh: &mut [ContactHistory],
         wht: &mut [bool],
         (fs, ts, ds): (&mut V3, &mut V3, &mut DampingBlock),
         peak: &mut OverlapPeak,
@@ -377,7 +378,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         let r = self.radius[i];
         let Some((nrm, delta)) = wall.contact(self.pos[i], r) else {
             if wht[q] {
-                whh[q] = [0.0; 3];
+                whh[q] = ContactHistory::default();
                 wht[q] = false;
             }
             return;
@@ -403,7 +404,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         wht[q] = true;
         *fs = add(*fs, o.force_i);
         *ts = add(*ts, o.torque_i);
-        ds.add(nrm, o.damping[0], o.damping[1]);
+        ds.add(nrm, o.damping[0], o.damping[1], o.damping[2]);
         *peak = peak_max(
             *peak,
             OverlapPeak {

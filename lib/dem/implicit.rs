@@ -11,8 +11,9 @@
 //! Formula. A contact with unit normal n (from the partner to this particle) and dashpots c_n,
 //! c_t damps this particle's normal velocity and the tangential slip of its contact point,
 //! v_c = P (v + r n x w), P = I - n n^T. Over the particle's (v, w) its dashpots are the 6 x 6
-//! block  B = [[c_n n n^T + c_t P, c_t r N], [c_t r N^T, c_t r^2 P]], N = [n]_x, summed over
-//! the contacts (`DampingBlock`). Backward Euler in the particle's own (v, w):
+//! block  B = [[c_n n n^T + c_t P, c_t r N], [c_t r N^T, c_t r^2 P + c_r I]], N = [n]_x,
+//! summed over the contacts (`DampingBlock`), where c_r is the rolling law's torque taken as a
+//! rotational dashpot (`contact::RollingLaw`). Backward Euler in the particle's own (v, w):
 //!   (diag(m, m, m, I, I, I) + dt B) (dv, dw) = h (F + F_ext + m g, T)
 //! for a half kick of h = dt/2 with the contact force F evaluated with all dashpots at the
 //! half-step velocities. At rest (F + m g = 0) nothing changes; rolling without slip (v_c
@@ -28,19 +29,22 @@ use super::vec3::V3;
 
 /// The sum of a particle's contact dashpots: the three independent parts of the block B (module
 /// doc): sum c_n n n^T and sum c_t P as packed symmetric 3 x 3 (xx, yy, zz, xy, xz, yz), and
-/// sum c_t n (the cross block is r [sum c_t n]_x).
+/// sum c_t n (the cross block is r [sum c_t n]_x), and the rolling law's rotational dashpots
+/// sum c_r (isotropic, added to the rotational block).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DampingBlock {
     pub normal: [f64; 6],
     pub tangential: [f64; 6],
     pub cross: V3,
+    pub rolling: f64,
 }
 
 impl DampingBlock {
     /// Add one contact: unit normal `n` from the partner to this particle, dashpots `c_n`, `c_t`
-    /// [kg/s] (c_t = 0 while the contact slips: its tangential force is the Coulomb cap).
+    /// [kg/s] (c_t = 0 while the contact slips: its tangential force is the Coulomb cap) and
+    /// the rolling torque's rotational dashpot on this particle `c_r` [N m s].
     #[inline(always)]
-    pub fn add(&mut self, n: V3, c_n: f64, c_t: f64) {
+    pub fn add(&mut self, n: V3, c_n: f64, c_t: f64, c_r: f64) {
         let nn = [
             n[0] * n[0],
             n[1] * n[1],
@@ -57,6 +61,7 @@ impl DampingBlock {
         for (s, &q) in self.cross.iter_mut().zip(&n) {
             *s += c_t * q;
         }
+        self.rolling += c_r;
     }
 
     /// The block's factor for a particle of mass `m`, inverse inertia `ii` and radius `r` at the
@@ -69,7 +74,7 @@ impl DampingBlock {
         for k in 0..6 {
             let eye = if k < 3 { 1.0 } else { 0.0 };
             a11[k] = m * eye + dt * (self.normal[k] + self.tangential[k]);
-            a22[k] = d22 * eye + rr * self.tangential[k];
+            a22[k] = (d22 + dt * self.rolling) * eye + rr * self.tangential[k];
         }
         let c = [
             dt * r * self.cross[0],

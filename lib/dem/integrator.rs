@@ -19,8 +19,8 @@ use rayon::prelude::*;
 
 use super::blowup::{BlowupError, BlowupLimits, KeMonitor};
 use super::contact::{
-    CdtRolling, CohesionLaw, ContactModelSpec, HertzMindlin, NoRolling, RollingKind, RollingLaw,
-    WithCohesionLaw,
+    CdtRolling, CohesionLaw, ContactModelSpec, EpsdRolling, HertzMindlin, NoRolling, RollingKind,
+    RollingLaw, WithCohesionLaw,
 };
 use super::forces::{compute_forces, half_kick, FusedKick, KickSummary, OverlapPeak};
 use super::implicit::{DampingBlock, DampingFactor};
@@ -655,6 +655,7 @@ impl WithCohesionLaw for ForceKernel<'_> {
     fn run<C: CohesionLaw>(self, cohesion: C) -> Self::Out {
         match self.spec.rolling {
             RollingKind::Cdt => self.with(cohesion, CdtRolling),
+            RollingKind::Epsd => self.with(cohesion, EpsdRolling),
             RollingKind::None => self.with(cohesion, NoRolling),
         }
     }

@@ -21,6 +21,7 @@
 
 use rayon::prelude::*;
 
+use super::contact::ContactHistory;
 use super::particles::{Particles, PermuteScratch};
 use super::vec3::V3;
 use super::walls::{Domain, Wall};
@@ -41,8 +42,8 @@ impl<T> SyncPtr<T> {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct WallHistory {
     pub n_walls: usize,
-    /// `n_walls` entries per particle: tangential displacement [m].
-    pub hist: Vec<V3>,
+    /// `n_walls` entries per particle.
+    pub hist: Vec<ContactHistory>,
     /// Whether the particle touched the wall at the last force evaluation.
     pub touching: Vec<bool>,
 }
@@ -51,12 +52,13 @@ impl WallHistory {
     pub fn new(n_walls: usize, n_particles: usize) -> Self {
         WallHistory {
             n_walls,
-            hist: vec![[0.0; 3]; n_walls * n_particles],
+            hist: vec![ContactHistory::default(); n_walls * n_particles],
             touching: vec![false; n_walls * n_particles],
         }
     }
     pub fn resize(&mut self, n_particles: usize) {
-        self.hist.resize(self.n_walls * n_particles, [0.0; 3]);
+        self.hist
+            .resize(self.n_walls * n_particles, ContactHistory::default());
         self.touching.resize(self.n_walls * n_particles, false);
     }
     pub fn retain_mask(&mut self, keep: &[bool]) {
@@ -74,7 +76,7 @@ impl WallHistory {
         self.hist.truncate(w * nw);
         self.touching.truncate(w * nw);
     }
-    fn permute(&mut self, perm: &[u32], sh: &mut Vec<V3>, st: &mut Vec<bool>) {
+    fn permute(&mut self, perm: &[u32], sh: &mut Vec<ContactHistory>, st: &mut Vec<bool>) {
         let nw = self.n_walls;
         sh.clear();
         st.clear();
@@ -109,8 +111,8 @@ pub struct NeighbourList {
     /// Pair members (array indices); `id[pair_a] < id[pair_b]`.
     pub pair_a: Vec<u32>,
     pub pair_b: Vec<u32>,
-    /// Tangential displacement of a relative to b [m].
-    pub hist: Vec<V3>,
+    /// The contact history of a relative to b.
+    pub hist: Vec<ContactHistory>,
     /// In contact at the last force evaluation.
     pub touching: Vec<bool>,
     /// Per pair, the force and torque on b from the last evaluation (valid where `touching`).
@@ -150,22 +152,23 @@ pub struct NeighbourList {
     counts: Vec<u32>,
     /// (id_a, id_b, history) of touching pairs, for carrying history over a rebuild: sorted by
     /// ids, or in the last list's order after the rebuild's own stash.
-    carry: Vec<(u64, u64, V3)>,
+    carry: Vec<(u64, u64, ContactHistory)>,
     /// `carry` was filled by an import and must be used as is at the next rebuild.
     carry_preloaded: bool,
     scratch: PermuteScratch,
-    scratch_wh: Vec<V3>,
+    scratch_wh: Vec<ContactHistory>,
     scratch_wt: Vec<bool>,
 }
 
 /// Force and torque on the pair's b side [N, N m], and for its point-implicit damping the
-/// pair's normal (from b to a) and dashpots [normal, tangential] [kg/s] (`dem::implicit`).
+/// pair's normal (from b to a) and dashpots [normal, tangential, rolling on a, rolling on b]
+/// (`dem::contact::ContactOutput::damping`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Reaction {
     pub force: V3,
     pub torque: V3,
     pub normal: V3,
-    pub damping: [f64; 2],
+    pub damping: [f64; 4],
 }
 
 /// Grid geometry of one rebuild.
@@ -331,14 +334,14 @@ impl NeighbourList {
     }
 
     /// Preload pair histories (from a checkpoint) to be attached at the next rebuild.
-    pub fn preload_history(&mut self, id_i: &[u64], id_j: &[u64], disp: &[V3]) {
+    pub fn preload_history(&mut self, id_i: &[u64], id_j: &[u64], hist: &[ContactHistory]) {
         self.carry.clear();
         for k in 0..id_i.len() {
             let (a, b) = (id_i[k], id_j[k]);
             let (lo, hi, h) = if a < b {
-                (a, b, disp[k])
+                (a, b, hist[k])
             } else {
-                (b, a, [-disp[k][0], -disp[k][1], -disp[k][2]])
+                (b, a, hist[k].reversed())
             };
             self.carry.push((lo, hi, h));
         }
@@ -348,7 +351,7 @@ impl NeighbourList {
     /// The id-keyed histories waiting for the next rebuild (after a removal or an import), if
     /// the list is in that state: the pair arrays are empty then, so an export must read these.
     /// May name particles removed since (they are never matched again).
-    pub fn pending_history(&self) -> Option<&[(u64, u64, V3)]> {
+    pub fn pending_history(&self) -> Option<&[(u64, u64, ContactHistory)]> {
         self.carry_preloaded.then_some(&self.carry[..])
     }
 
@@ -772,7 +775,7 @@ impl NeighbourList {
 
         // 5. Attach carried history.
         self.hist.clear();
-        self.hist.resize(np, [0.0; 3]);
+        self.hist.resize(np, ContactHistory::default());
         self.touching.clear();
         self.touching.resize(np, false);
         self.reaction.clear();

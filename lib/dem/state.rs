@@ -4,6 +4,7 @@
 //! Contract: run 2N == run N, export, import, run N, bit for bit, on any thread count.
 
 use super::blowup::KeMonitor;
+use super::contact::ContactHistory;
 use super::integrator::World;
 use super::neighbours::WallHistory;
 use super::particles::Particles;
@@ -19,6 +20,8 @@ pub struct PairContacts {
     pub id_j: Vec<u64>,
     /// Tangential displacement of i relative to j [m].
     pub disp: Vec<V3>,
+    /// Rolling spring torque on i [N m] (zero unless the rolling law has a spring).
+    pub rolling: Vec<V3>,
 }
 
 /// Tangential history of particle-wall contacts: one row per touching (particle, wall).
@@ -29,6 +32,8 @@ pub struct WallContacts {
     pub wall: Vec<u32>,
     /// Tangential displacement [m].
     pub disp: Vec<V3>,
+    /// Rolling spring torque on the particle [N m].
+    pub rolling: Vec<V3>,
 }
 
 /// The complete restartable state.
@@ -66,7 +71,8 @@ impl World {
                 if present.contains(&a) && present.contains(&b) {
                     pc.id_i.push(a);
                     pc.id_j.push(b);
-                    pc.disp.push(h);
+                    pc.disp.push(h.tangential);
+                    pc.rolling.push(h.rolling);
                 }
             }
         } else {
@@ -74,7 +80,8 @@ impl World {
                 if self.nl.touching[k] {
                     pc.id_i.push(self.particles.id[self.nl.pair_a[k] as usize]);
                     pc.id_j.push(self.particles.id[self.nl.pair_b[k] as usize]);
-                    pc.disp.push(self.nl.hist[k]);
+                    pc.disp.push(self.nl.hist[k].tangential);
+                    pc.rolling.push(self.nl.hist[k].rolling);
                 }
             }
         }
@@ -85,7 +92,8 @@ impl World {
                 if self.wall_hist.touching[i * nw + q] {
                     wc.id.push(self.particles.id[i]);
                     wc.wall.push(q as u32);
-                    wc.disp.push(self.wall_hist.hist[i * nw + q]);
+                    wc.disp.push(self.wall_hist.hist[i * nw + q].tangential);
+                    wc.rolling.push(self.wall_hist.hist[i * nw + q].rolling);
                 }
             }
         }
@@ -162,11 +170,17 @@ impl World {
             }
         }
         let pc = &s.pair_contacts;
-        if pc.id_j.len() != pc.id_i.len() || pc.disp.len() != pc.id_i.len() {
+        if pc.id_j.len() != pc.id_i.len()
+            || pc.disp.len() != pc.id_i.len()
+            || pc.rolling.len() != pc.id_i.len()
+        {
             return Err("pair contact arrays differ in length".into());
         }
         let wc = &s.wall_contacts;
-        if wc.wall.len() != wc.id.len() || wc.disp.len() != wc.id.len() {
+        if wc.wall.len() != wc.id.len()
+            || wc.disp.len() != wc.id.len()
+            || wc.rolling.len() != wc.id.len()
+        {
             return Err("wall contact arrays differ in length".into());
         }
         let nw = self.walls.len().max(1);
@@ -187,7 +201,10 @@ impl World {
                     self.walls.len()
                 ));
             }
-            wh.hist[i * nw + q] = wc.disp[k];
+            wh.hist[i * nw + q] = ContactHistory {
+                tangential: wc.disp[k],
+                rolling: wc.rolling[k],
+            };
             wh.touching[i * nw + q] = true;
         }
         for k in 0..pc.id_i.len() {
@@ -220,7 +237,16 @@ impl World {
         // Checked in full: only now is the world's state replaced.
         self.particles = p.clone();
         self.wall_hist = wh;
-        self.nl.preload_history(&pc.id_i, &pc.id_j, &pc.disp);
+        let hist: Vec<ContactHistory> = pc
+            .disp
+            .iter()
+            .zip(&pc.rolling)
+            .map(|(&tangential, &rolling)| ContactHistory {
+                tangential,
+                rolling,
+            })
+            .collect();
+        self.nl.preload_history(&pc.id_i, &pc.id_j, &hist);
         self.nl.restore_reference(
             s.neighbour_reference.clone(),
             s.neighbour_reference_skin.clone(),

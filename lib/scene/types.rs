@@ -179,13 +179,12 @@ pub struct Dem {
     pub cohesion_area: String,
     /// The normal force that caps the tangential force (Eq. (17)) and scales the rolling torque:
     /// "contact" (the spring-damper force of Eq. (15) before cohesion, as the paper writes and
-    /// EDEM computes; LIGGGHTS' default `tangential_reduce off` takes its absolute value) or
-    /// "net" (after cohesion, in absolute value, as LIGGGHTS' `tangential_reduce on`). Default "net" (`lib/dem/contact/hertz_mindlin.rs`). Left out of
-    /// the written scene at the default.
-    #[serde(
-        default = "d::friction_normal_force",
-        skip_serializing_if = "d::is_default_friction_normal_force"
-    )]
+    /// EDEM computes) or "net" (after cohesion, in absolute value, as LIGGGHTS' `tangential_reduce
+    /// on`; every run before this default). Default "contact" (`lib/dem/contact/hertz_mindlin.rs`).
+    /// Written into every scene, so a checkpoint of a scene from before the default changed is
+    /// refused rather than continued under the other cap; to repeat such a run, add
+    /// `friction_normal_force = "net"` and `rolling = "cdt"`.
+    #[serde(default = "d::friction_normal_force")]
     pub friction_normal_force: String,
     /// How the integrator takes the contact dashpots: "implicit" (each particle's own velocity
     /// and spin at the end of the step, `lib/dem/implicit.rs`: the stable step is then set by
@@ -197,7 +196,10 @@ pub struct Dem {
     /// explicit scheme's results are bit for bit those of the earlier builds).
     #[serde(default = "d::damping")]
     pub damping: String,
-    /// Rolling-friction model by name. Default constant directional torque (EDEM type A).
+    /// Rolling-friction model by name: "epsd" (elastic-plastic spring-dashpot, Ai et al. 2011
+    /// model C with EDEM's lever arms: it holds a resting grain), "cdt" (constant directional
+    /// torque, EDEM type A, as the paper ran; every run before this default) or "none". Default
+    /// "epsd" (`lib/dem/contact/epsd.rs` says why).
     #[serde(default = "d::rolling")]
     pub rolling: String,
     /// Clip the attractive end of the damped normal force [-]. Default false: the realised
@@ -381,7 +383,7 @@ pub(crate) mod d {
         "linear_area".into()
     }
     pub fn rolling() -> String {
-        "cdt".into()
+        "epsd".into()
     }
     pub fn damping() -> String {
         "implicit".into()
@@ -393,10 +395,7 @@ pub(crate) mod d {
         s == cohesion_area()
     }
     pub fn friction_normal_force() -> String {
-        "net".into()
-    }
-    pub fn is_default_friction_normal_force(s: &str) -> bool {
-        s == friction_normal_force()
+        "contact".into()
     }
     pub fn skin_fraction() -> f64 {
         0.2

@@ -12,7 +12,7 @@
 //!   tangential force. LIGGGHTS' default (`tangential_reduce off`: the cohesion model does not
 //!   add its force to the one the tangential model caps by) is the same but for |F_n| in place
 //!   of max(F_n, 0). A resting cohesive contact then resists sliding and rolling with the
-//!   elastic force that balances the cohesion, not with the overburden alone.
+//!   elastic force that balances the cohesion, not with the overburden alone. The default.
 //! - `net`: F_cap = |F_n - F_c|, the net normal force after cohesion (LIGGGHTS with
 //!   `tangential_reduce on`). At a resting cohesive contact the elastic force nearly balances
 //!   the cohesion, so the cap is of the order of the overburden; and a contact pulled into net
@@ -22,9 +22,11 @@
 //! Reference: Tsuji et al. (1992) damping; EDEM Hertz-Mindlin (no slip) documentation.
 //! Restrictions: spheres; small overlaps (the stages refuse resting overlaps above 0.3 R).
 
-use super::{CohesionLaw, ContactInput, ContactLaw, ContactOutput, RollingLaw};
+use super::{
+    CohesionLaw, ContactHistory, ContactInput, ContactLaw, ContactOutput, RollingInput, RollingLaw,
+};
 use crate::dem::material::PairParams;
-use crate::dem::vec3::{add, cross, dot, norm2, scale, sub, V3};
+use crate::dem::vec3::{add, cross, dot, norm2, scale, sub};
 
 /// 2 sqrt(5/6), the prefactor of the EDEM/LIGGGHTS damping coefficient.
 const TWO_SQRT_5_6: f64 = 1.825_741_858_350_553_8;
@@ -45,9 +47,9 @@ pub struct HertzMindlin<C: CohesionLaw, R: RollingLaw> {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FrictionNormalForce {
     /// max(spring-damper force, 0), before cohesion: Eq. (17) as written, EDEM.
+    #[default]
     Contact,
     /// |spring-damper force - cohesion|: LIGGGHTS `tangential_reduce on`.
-    #[default]
     Net,
 }
 
@@ -58,7 +60,12 @@ crate::registry!(FrictionNormalForce, "friction normal force", [
 
 impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
     #[inline(always)]
-    fn evaluate(&self, c: &ContactInput, p: &PairParams, hist: &mut V3) -> ContactOutput {
+    fn evaluate(
+        &self,
+        c: &ContactInput,
+        p: &PairParams,
+        hist: &mut ContactHistory,
+    ) -> ContactOutput {
         let n = c.n;
         let delta = c.delta;
         let sqrt_rd = (c.r_star * delta).sqrt();
@@ -90,8 +97,8 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
         // Tangential spring with history (Mindlin, Eq. (17)): rotate the stored displacement into
         // the current tangent plane keeping its length, then add this step's slip.
         let v_t = sub(c.v_rel, scale(n, v_n));
-        let h_old2 = norm2(*hist);
-        let mut h = sub(*hist, scale(n, dot(*hist, n)));
+        let h_old2 = norm2(hist.tangential);
+        let mut h = sub(hist.tangential, scale(n, dot(hist.tangential, n)));
         let h_new2 = norm2(h);
         if h_new2 > 0.0 {
             h = scale(h, (h_old2 / h_new2).sqrt());
@@ -108,29 +115,35 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
         } else {
             sub(scale(h, -s_t), scale(v_t, gamma_t))
         };
-        *hist = h;
+        hist.tangential = h;
 
         let force_i = add(scale(n, f_n), f_t);
         // Torques of the tangential force about each centre: contact point at x_i - r_i n and
         // x_j + r_j n (Eq. (11)).
         let nxf = cross(n, f_t);
-        let (tr_i, tr_j) = self.rolling.torques(
-            p.mu_r,
-            f_cap,
-            c.r_i,
-            c.r_j,
-            c.w_rel,
-            c.inv_inertia_i,
-            c.inv_inertia_j,
-            c.dt,
+        let roll = self.rolling.torques(
+            &RollingInput {
+                mu_r: p.mu_r,
+                f_cap,
+                k_n: (2.0 / 3.0) * s_n,
+                n,
+                w_rel: c.w_rel,
+                r_i: c.r_i,
+                r_j: c.r_j,
+                r_star: c.r_star,
+                inv_inertia_i: c.inv_inertia_i,
+                inv_inertia_j: c.inv_inertia_j,
+                dt: c.dt,
+            },
+            &mut hist.rolling,
         );
         // A slipping contact's tangential force is the Coulomb cap, with no dashpot behind it.
         let dashpot_t = if slipping { 0.0 } else { gamma_t };
         ContactOutput {
             force_i,
-            torque_i: add(scale(nxf, -c.r_i), tr_i),
-            torque_j: add(scale(nxf, -c.r_j), tr_j),
-            damping: [dashpot_n, dashpot_t],
+            torque_i: add(scale(nxf, -c.r_i), roll.torque_i),
+            torque_j: add(scale(nxf, -c.r_j), roll.torque_j),
+            damping: [dashpot_n, dashpot_t, roll.c_i, roll.c_j],
         }
     }
 }

@@ -7,14 +7,16 @@
 //! `v_rel = v_i - v_j - (r_i w_i + r_j w_j) x n`. The force returned acts on i; j gets its negative.
 
 mod cohesion;
+mod epsd;
 mod hertz_mindlin;
 mod jkr;
 mod rolling;
 
 pub use cohesion::{CohesionArea, CohesionLaw, LinearCohesion, NoCohesion};
+pub use epsd::EpsdRolling;
 pub use hertz_mindlin::{FrictionNormalForce, HertzMindlin};
 pub use jkr::{jkr_attraction, jkr_contact, JkrCohesion};
-pub use rolling::{CdtRolling, NoRolling, RollingLaw};
+pub use rolling::{CdtRolling, NoRolling, RollingInput, RollingLaw, RollingOutput};
 
 use super::material::PairParams;
 use super::vec3::V3;
@@ -54,20 +56,42 @@ pub struct ContactOutput {
     pub torque_i: V3,
     /// Torque on j [N m].
     pub torque_j: V3,
-    /// The contact's dashpots [normal, tangential] [kg/s] for the point-implicit damping
-    /// (`dem::implicit`); zero where none acts (a clipped normal force, a slipping contact).
-    pub damping: [f64; 2],
+    /// The contact's dashpots for the point-implicit damping (`dem::implicit`): [normal,
+    /// tangential] [kg/s] and the rolling law's rotational dashpot [on i, on j] [N m s]; zero
+    /// where none acts (a clipped normal force, a slipping contact, no rolling friction).
+    pub damping: [f64; 4],
 }
 
-/// A contact force law with a per-contact tangential history (displacement [m]).
+/// The state a contact carries from step to step, stored with i as the pair's first particle
+/// (swapping the pair negates both parts).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactHistory {
+    /// Tangential spring displacement of i relative to j [m].
+    pub tangential: V3,
+    /// Rolling spring torque on i [N m] (elastic-plastic rolling; zero for laws without one).
+    pub rolling: V3,
+}
+
+impl ContactHistory {
+    /// The same history seen from the other particle.
+    pub fn reversed(self) -> Self {
+        let neg = |v: V3| [-v[0], -v[1], -v[2]];
+        ContactHistory {
+            tangential: neg(self.tangential),
+            rolling: neg(self.rolling),
+        }
+    }
+}
+
+/// A contact force law with a per-contact history.
 pub trait ContactLaw: Sync + Send {
-    /// Evaluate the contact and update `tangential_history` (the tangential spring displacement,
-    /// rotated into the current tangent plane and rescaled on Coulomb slip).
+    /// Evaluate the contact and update its history (the tangential spring displacement, rotated
+    /// into the current tangent plane and rescaled on Coulomb slip; the rolling spring torque).
     fn evaluate(
         &self,
         c: &ContactInput,
         p: &PairParams,
-        tangential_history: &mut V3,
+        history: &mut ContactHistory,
     ) -> ContactOutput;
 }
 
@@ -118,17 +142,21 @@ cohesion_laws! {
     None = |_spec| NoCohesion, ["none"];
 }
 
-/// Rolling-friction model names: "cdt" (constant directional torque) or "none".
+/// Rolling-friction model names: "cdt" (constant directional torque), "epsd"
+/// (elastic-plastic spring-dashpot) or "none".
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RollingKind {
     /// Constant directional torque (`rolling.rs`).
     Cdt,
+    /// Elastic-plastic spring-dashpot (`epsd.rs`).
+    Epsd,
     /// No rolling resistance.
     None,
 }
 
 crate::registry!(RollingKind, "rolling-friction model", [
     "cdt" => RollingKind::Cdt,
+    "epsd" => RollingKind::Epsd,
     "none" => RollingKind::None,
 ]);
 
@@ -149,12 +177,14 @@ pub struct ContactModelSpec {
 }
 
 impl Default for ContactModelSpec {
-    /// The paper's model: Hertz-Mindlin, linear cohesion, constant directional torque rolling.
+    /// The paper's model, Hertz-Mindlin with linear cohesion under the contact-force cap of
+    /// Eq. (17), with elastic-plastic rolling resistance (`epsd.rs` says why not the paper's
+    /// constant directional torque).
     fn default() -> Self {
         ContactModelSpec {
             normal: NormalKind::HertzMindlin,
             cohesion: CohesionKind::LinearArea,
-            rolling: RollingKind::Cdt,
+            rolling: RollingKind::Epsd,
             clip_attractive: false,
             friction_normal_force: FrictionNormalForce::default(),
             cohesion_area: CohesionArea::default(),

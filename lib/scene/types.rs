@@ -243,7 +243,8 @@ pub struct Settle {
     /// Default 1e-12 J: a 3 mm, 30 kg/m^3 particle (4.2e-7 kg) moving at about 2 mm/s.
     #[serde(default = "d::ke_threshold_j")]
     pub ke_threshold_j: f64,
-    /// Longest settling time simulated before giving up [s].
+    /// Longest settling time simulated before giving up [s]. Default 4 s: under the contact-force
+    /// cap the coarse-grained Case 1 bed took 3.1 s to rest (validation/cohesion/diary.md).
     #[serde(default = "d::settle_max_time_s")]
     pub max_time_s: f64,
     /// Write a restart checkpoint every this many DEM steps [-].
@@ -425,7 +426,7 @@ pub(crate) mod d {
         1e-12
     }
     pub fn settle_max_time_s() -> f64 {
-        2.0
+        4.0
     }
     pub fn checkpoint_every_steps() -> u64 {
         20_000

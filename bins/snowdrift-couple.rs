@@ -119,6 +119,14 @@ fn run(a: Args) -> Result<(), StageError> {
         max_cfd_steps_now: a.max_cfd_steps,
     };
     let s = couple::run(&scene, &grid, &a.mesh, &bed, &opt, &stop)?;
+    if s.inflow_owed > 0 {
+        eprintln!(
+            "couple: warning: the inflow is {} particles short of couple.inflow_rate_per_s x t \
+             (its insertion box was full; they are placed as room appears, column inflow_owed \
+             of diagnostics.csv)",
+            s.inflow_owed
+        );
+    }
     if !a.quiet {
         let t = s.timings;
         let (on_roof, airborne, removed, inserted) = s.balance;

@@ -36,7 +36,10 @@ fn tiny_scene(dir: &Path, name: &str, extra_couple: &str) -> PathBuf {
         .replace("bin_width_m = 0.03", "bin_width_m = 0.02")
         .replace(
             "input_mode = 1",
-            &format!("input_mode = 2\ninflow_rate_per_s = 20000.0\nsnapshot_interval_s = 0.5\ncheckpoint_interval_s = 0.5\n{extra_couple}"),
+            &format!(
+                "input_mode = 2\n{}snapshot_interval_s = 0.5\ncheckpoint_interval_s = 0.5\n{extra_couple}",
+                if extra_couple.contains("inflow_rate_per_s") { "" } else { "inflow_rate_per_s = 20000.0\n" }
+            ),
         )
         .replace("[geometry]", &format!("[materials]\nfile = \"{}\"\n\n[geometry]", root.join("data/materials/zhao2016.toml").display()));
     let p = dir.join(format!("{name}.toml"));
@@ -459,6 +462,39 @@ fn the_bed_does_not_enter_the_first_step_as_a_mass_sink() {
     assert!(
         cfl[1] < 1.1 * cfl[2] && cfl[1] > 0.0,
         "the first step's Courant number jumps: {cfl:?}"
+    );
+}
+
+#[test]
+fn an_inflow_that_cannot_keep_up_says_so() {
+    // 5e7 grains/s into the tiny roof's insertion box: far more per CFD step than the box
+    // holds. The grains not placed are owed, counted in the diagnostics, and the stage warns;
+    // placed + owed is always the n_t t that is due.
+    let c = prepare("owed", "inflow_rate_per_s = 50000000.0");
+    let run_dir = c.dir.join("run");
+    let (code, o) = couple(&c, &["--max-cfd-steps", "3"]);
+    assert_eq!(code, 75, "{o}");
+    let f = latest_in(&run_dir, "ckpt").unwrap();
+    let ts: TimeSeries = CheckpointReader::open(&f, &[Stage::Couple])
+        .unwrap()
+        .restore()
+        .unwrap();
+    let (t, ins, owed) = (
+        ts.last("time").unwrap(),
+        ts.last("particles_inserted").unwrap(),
+        ts.last("inflow_owed").unwrap(),
+    );
+    let due = (5e7 * t).floor();
+    println!("after {t:.3e} s: inserted {ins}, owed {owed}, due {due}");
+    assert!(owed > 0.0 && ins > 0.0, "{ins} {owed}");
+    assert!((ins + owed - due).abs() <= 1.0, "{ins} + {owed} != {due}");
+    // Ended normally, the stage says it was short.
+    let until = format!("{}", t + 1e-9);
+    let (code, o) = couple(&c, &["--resume", "auto", "--until", &until]);
+    assert_eq!(code, 0, "{o}");
+    assert!(
+        o.contains("warning: the inflow is") && o.contains("inflow_owed"),
+        "{o}"
     );
 }
 

@@ -43,6 +43,23 @@ impl TimeSeries {
         }
     }
 
+    /// This series with the columns of `template` in its order: a column the series lacks is
+    /// added, NaN ("not recorded") for the rows already there.
+    pub fn conform_to(mut self, template: &TimeSeries) -> TimeSeries {
+        let n = self.len();
+        let mut out = TimeSeries {
+            columns: template.columns.clone(),
+            values: Vec::with_capacity(template.columns.len()),
+        };
+        for (name, _) in &template.columns {
+            match self.columns.iter().position(|(c, _)| c == name) {
+                Some(k) => out.values.push(std::mem::take(&mut self.values[k])),
+                None => out.values.push(vec![f64::NAN; n]),
+            }
+        }
+        out
+    }
+
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.columns
             .iter()

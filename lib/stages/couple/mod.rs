@@ -85,6 +85,9 @@ pub fn columns() -> TimeSeries {
         ("momentum_imbalance_rel", "1"),
         ("drag_x_n", "N"),
         ("cfl", "1"),
+        // Inflow particles due by n_t t but not yet placed, the insertion box being full: a
+        // case whose inflow cannot keep up shows it here rather than inserting fewer silently.
+        ("inflow_owed", "1"),
     ])
 }
 
@@ -237,6 +240,8 @@ pub struct CoupleSummary {
     /// when any particle moved half its own skin, `dem.skin_horizon_steps`).
     pub dem_steps: u64,
     pub neighbour_rebuilds: u64,
+    /// Inflow particles due but not placed at the end (the insertion box was full).
+    pub inflow_owed: u64,
 }
 
 pub fn run(
@@ -375,5 +380,6 @@ pub fn run(
         n_sub: run.n_sub,
         dem_steps: (run.clock.coupling_counter - start_counter) * run.n_sub as u64,
         neighbour_rebuilds: run.world.neighbour_rebuilds(),
+        inflow_owed: run.inflow.as_ref().map_or(0, |i| i.deferred()),
     })
 }

@@ -177,7 +177,8 @@ impl CoupledRun {
             .import_state(&restore_dem(&r)?)
             .map_err(|e| StageError::bad_input(format!("{}: {e}", path.display())))?;
         let flow: FlowState = r.restore()?;
-        let series: TimeSeries = r.restore()?;
+        // A run from before a column existed continues with it, blank for the earlier rows.
+        let series: TimeSeries = r.restore::<TimeSeries>()?.conform_to(&columns());
         let g = r.group("coupling")?;
         let inflow = if ls.scene.couple.input_mode == 1 {
             None

@@ -283,6 +283,7 @@ impl CoupledRun {
             imbalance,
             drag_x,
             cfl,
+            self.inflow.as_ref().map_or(0.0, |i| i.deferred() as f64),
         ]);
     }
 }

@@ -15,7 +15,7 @@ ifeq ($(filter local slurm,$(SCHEDULER)),)
 $(error SCHEDULER = $(SCHEDULER): allowed values are local and slurm)
 endif
 
-.PHONY: FORCE pyenv estimate all deps build test validate bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help \
+.PHONY: FORCE pyenv estimate all deps build test validate paper bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help \
   slurm-deps slurm-test calibrate-slurm pareto-slurm
 
 all: build
@@ -33,6 +33,7 @@ help:
 	@echo "make slurm-test                             the cluster path on a private one-node Slurm (~8 min)"
 	@echo "make calibrate|pareto SCHEDULER=slurm       a sweep as Slurm job arrays (README: clusters)"
 	@echo "make cohesion-study                         coarse-grained Case 1 under each cohesion reading -> validation/cohesion (~4-5 h)"
+	@echo "make paper [SCALE=cg2]                      the paper's Table 3 Cases 1-4 and Table 4, one validate chain each (cg2: ~12 h)"
 
 # System packages: libhdf5 for the checkpoints, h5dump for inspecting them. Installed only if absent.
 deps:
@@ -71,6 +72,26 @@ slurm-test: build slurm-deps
 CRITERIA ?= $(SCENE:.toml=.criteria.toml)
 # The paper's case reports into validation/, its coarse-grained run into validation/case1-cg2/.
 REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(if $(filter pipelines/tsuchiya2002-cg2.toml,$(SCENE)),validation/case1-cg2,$(OUT)/validation))
+
+# The paper's cases (Table 3 Cases 1-4, Table 4; issue 26): one validate chain each, cheapest
+# first, so an interrupted set resumes where it stopped. SCALE=cg2 runs the coarse-grained twins.
+# A case that fails its criteria does not stop the set: out/paper/status[-cg2].tsv lists each
+# case's exit (0 pass, 1 a criterion failed, 2 bad input, 3 numerical failure) and its report.
+SCALE ?= full
+ifeq ($(filter full cg2,$(SCALE)),)
+$(error SCALE = $(SCALE): allowed values are full and cg2)
+endif
+PAPER_CASES  := tsuchiya2002 zhao2016-case2 zhao2016-table4-h050 zhao2016-table4-h075 zhao2016-case3 zhao2016-case4
+PAPER_SUFFIX := $(if $(filter cg2,$(SCALE)),-cg2,)
+PAPER_STATUS := out/paper/status$(PAPER_SUFFIX).tsv
+paper: build
+	@mkdir -p out/paper; printf 'case\texit\treport\n' > $(PAPER_STATUS)
+	@for c in $(PAPER_CASES); do \
+	  n=$$c$(PAPER_SUFFIX); \
+	  if [ $$c = tsuchiya2002 ]; then r=$(if $(PAPER_SUFFIX),validation/case1-cg2,validation); else r=validation/paper/$$n; fi; \
+	  $(MAKE) --no-print-directory -o build validate SCENE=pipelines/$$n.toml REPORT=$$r; rc=$$?; \
+	  printf '%s\t%s\t%s\n' $$n $$rc $$r >> $(PAPER_STATUS); \
+	done; cat $(PAPER_STATUS)
 
 # The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.
 validate: build estimate $(OUT)/profile/metrics.json $(OUT)/air/air-models.md

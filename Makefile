@@ -15,7 +15,7 @@ ifeq ($(filter local slurm,$(SCHEDULER)),)
 $(error SCHEDULER = $(SCHEDULER): allowed values are local and slurm)
 endif
 
-.PHONY: FORCE pyenv estimate all deps build test validate paper bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help \
+.PHONY: FORCE pyenv estimate all deps build test validate paper paper-report bench bench-dem scaling stability calibrate pareto cohesion-study cohesion-report clean help \
   slurm-deps slurm-test calibrate-slurm pareto-slurm
 
 all: build
@@ -92,6 +92,13 @@ paper: build
 	  $(MAKE) --no-print-directory -o build validate SCENE=pipelines/$$n.toml REPORT=$$r; rc=$$?; \
 	  printf '%s\t%s\t%s\n' $$n $$rc $$r >> $(PAPER_STATUS); \
 	done; cat $(PAPER_STATUS)
+	$(MAKE) --no-print-directory -o build paper-report SCALE=$(SCALE)
+
+# Fig. 11 and 12, the table per case and the verdicts (lib/validation/paper.rs) from whatever
+# cases have finished; the others are listed as not yet run.
+paper-report: build
+	$(BIN)/snowdrift-validate paper $(foreach c,$(PAPER_CASES),--case pipelines/$(c)$(PAPER_SUFFIX).toml=out/$(c)$(PAPER_SUFFIX)) \
+	  --title "The paper's cases$(if $(PAPER_SUFFIX), in coarse grains (l = 2))" -o validation/paper$(PAPER_SUFFIX)
 
 # The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.
 validate: build estimate $(OUT)/profile/metrics.json $(OUT)/air/air-models.md

@@ -73,6 +73,24 @@ enum What {
         #[arg(long)]
         criteria: Option<PathBuf>,
     },
+    /// The paper's set of cases (make paper): Fig. 11 and 12 charts, the table per case and the
+    /// verdicts into the output folder, from each case's chain. A case whose chain has not
+    /// finished is listed as such.
+    Paper {
+        /// SCENE=OUT: a case's scene and its chain's folder (repeatable; Case 1 required).
+        #[arg(long = "case", value_name = "SCENE=OUT")]
+        cases: Vec<String>,
+        /// SCENE=OUT of a second realisation of Case 1: their difference is the yardstick.
+        #[arg(long)]
+        scatter_case: Option<String>,
+        /// The published rows of Tables 3-4.
+        #[arg(long, default_value = "data/reference/zhao2016_cases.csv")]
+        table: PathBuf,
+        #[arg(long, default_value = "The paper's cases")]
+        title: String,
+        #[arg(short, long, default_value = "validation/paper")]
+        output: PathBuf,
+    },
     /// Write the hash of the scene keys one stage reads (mesh, bed, flow, run; profile: run plus
     /// [profile]) into a file, rewriting it only when it changes: the Makefile's stages depend
     /// on these files instead of the scene, so editing one key re-runs only what reads it.
@@ -142,6 +160,13 @@ fn main() -> ExitCode {
                 Ok(())
             })
         }
+        What::Paper {
+            cases,
+            scatter_case,
+            table,
+            title,
+            output,
+        } => paper(&cases, scatter_case.as_deref(), &table, &title, &output),
         What::Keys {
             scene,
             scope,
@@ -165,6 +190,55 @@ fn main() -> ExitCode {
             }),
     };
     finish("snowdrift-validate", r)
+}
+
+fn paper(
+    cases: &[String],
+    scatter_case: Option<&str>,
+    table: &std::path::Path,
+    title: &str,
+    output: &std::path::Path,
+) -> Result<(), StageError> {
+    use snowdrift::validation::paper::{paper_rows, write, CaseResult};
+    let split = |arg: &str| -> Result<(PathBuf, PathBuf), StageError> {
+        arg.split_once('=')
+            .map(|(a, b)| (PathBuf::from(a), PathBuf::from(b)))
+            .ok_or_else(|| {
+                StageError::bad_input(format!(
+                    "--case {arg}: expected SCENE=OUT, e.g. \
+                     pipelines/zhao2016-case2-cg2.toml=out/zhao2016-case2-cg2"
+                ))
+            })
+    };
+    let rows = paper_rows(table).map_err(StageError::bad_input)?;
+    let (mut read, mut missing) = (vec![], vec![]);
+    for arg in cases {
+        let (scene, out) = split(arg)?;
+        match CaseResult::read(&scene, &out) {
+            Ok(c) => read.push(c),
+            Err(e) => missing.push(format!("{}: {e}", scene.display())),
+        }
+    }
+    let scatter = match scatter_case {
+        None => None,
+        Some(arg) => {
+            let (scene, out) = split(arg)?;
+            let second = CaseResult::read(&scene, &out).map_err(StageError::bad_input)?;
+            let first = read
+                .iter()
+                .find(|c| c.table == 3 && c.case == 1)
+                .ok_or_else(|| StageError::bad_input("--scatter-case needs Case 1 among --case"))?;
+            second.shape_difference(first).map(|d| d.0)
+        }
+    };
+    let r = write(&read, &rows, scatter, &missing, title, output).map_err(StageError::bad_input)?;
+    for f in &r.files {
+        println!("wrote {}", f.display());
+    }
+    for m in &missing {
+        eprintln!("snowdrift-validate paper: not yet: {m}");
+    }
+    Ok(())
 }
 
 /// The hash of `scope`'s keys into `output`, untouched (mtime kept) when it is already there.

@@ -4,6 +4,7 @@
 pub mod criteria;
 pub mod judge;
 pub mod ladder;
+pub mod paper;
 pub mod report;
 
 pub use criteria::{Criteria, Judgement};

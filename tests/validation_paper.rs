@@ -1,0 +1,126 @@
+//! The paper's report (`snowdrift-validate paper`, lib/validation/paper.rs) on chains written by
+//! hand: T_N, inequality (30), the shape difference and the verdicts against hand-computed
+//! values.
+
+use snowdrift::validation::paper::{paper_rows, write, CaseResult};
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A chain folder with a profile s(x) = scale * shape(x) and diagnostics from `on_roof`
+/// (parcels at the start and the end) over `t_end` s.
+fn chain(dir: &Path, shape: impl Fn(f64) -> f64, scale: f64, on_roof: (f64, f64), t_end: f64) {
+    std::fs::create_dir_all(dir.join("profile")).unwrap();
+    std::fs::create_dir_all(dir.join("run")).unwrap();
+    let mut csv = String::from("# hand-made\nx_m,x_over_h,s_m,s_over_sd\n");
+    let mut peak = (0.0, 0.0);
+    for j in 0..30 {
+        let x = 0.05 + 0.1 * j as f64;
+        let s = scale * shape(x);
+        if s > peak.1 {
+            peak = (x, s);
+        }
+        csv.push_str(&format!("{},{x},{s},{}\n", 8.0 + 0.9 * x, s / 0.1));
+    }
+    std::fs::write(dir.join("profile/profile.csv"), csv).unwrap();
+    std::fs::write(
+        dir.join("profile/metrics.json"),
+        format!(
+            "{{\"peak_x_over_h\": {}, \"peak_s_over_sd\": {}, \"stable\": {{\"t_stable_s\": {}}}}}",
+            peak.0,
+            peak.1 / 0.1,
+            0.8 * t_end
+        ),
+    )
+    .unwrap();
+    let mut d = String::from("time [s],particles_on_roof [1],ke_mean_j [J]\n");
+    for k in 0..=10 {
+        let t = t_end * k as f64 / 10.0;
+        let n = on_roof.0 + (on_roof.1 - on_roof.0) * k as f64 / 10.0;
+        d.push_str(&format!("{t},{n},2e-6\n"));
+    }
+    std::fs::write(dir.join("run/diagnostics.csv"), d).unwrap();
+}
+
+#[test]
+fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
+    let dir = std::env::temp_dir().join(format!("snowdrift-paper-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let rise = |x: f64| if x < 2.5 { 0.5 + 0.5 * x / 2.5 } else { 0.7 };
+    let steep = |x: f64| if x < 2.5 { 0.2 + 0.8 * x / 2.5 } else { 0.7 };
+    let p = |n: &str| root().join(format!("pipelines/{n}.toml"));
+    let case = |n: &str| dir.join(n);
+    // Case 1 coarse-grained: 28,000 parcels settle, 27,000 stay; parcels of 8 grains in a
+    // 0.02 m slab are 8 x 0.011 / 0.02 = 4.4 grains of Table 3's slab each.
+    chain(&case("c1"), rise, 0.1, (28_000.0, 27_000.0), 2.0);
+    // Case 2: the same shape at another depth; 17,000 parcels at 1.5 s.
+    chain(&case("c2"), rise, 0.07, (14_000.0, 17_000.0), 1.5);
+    // Table 4, h0 0.05 m: steeper.
+    chain(&case("t4"), steep, 0.05, (14_000.0, 13_000.0), 1.0);
+    let cases: Vec<CaseResult> = [
+        ("tsuchiya2002-cg2", "c1"),
+        ("zhao2016-case2-cg2", "c2"),
+        ("zhao2016-table4-h050-cg2", "t4"),
+    ]
+    .iter()
+    .map(|(s, d)| CaseResult::read(&p(s), &case(d)).unwrap())
+    .collect();
+    let rows = paper_rows(&root().join("data/reference/zhao2016_cases.csv")).unwrap();
+    let out = dir.join("report");
+    let r = write(
+        &cases,
+        &rows,
+        Some(0.05),
+        &["Case 3: still running".into()],
+        "Test",
+        &out,
+    )
+    .unwrap();
+    println!("{}", r.markdown);
+    // By hand: n0 = 28,000 x 4.4 = 123,200 grains over h0 = 0.1 m: 1.232e6 per m; the storm
+    // lays 0.1 m in 86,400 s, so n_tN = 1.42593 /s. Case 1: n_C = 27,000 x 4.4 = 118,800,
+    // T_N = 83,314 s = 23.14 h; Case 2: n_C = 74,800, T_N = 14.57 h; its inflow per 0.011 m
+    // slab 10,000 /s, so lambda_n T_N = n_C / n_tC = 7.48 s against T_C = 1.5 s: fails, -80 %.
+    let md = &r.markdown;
+    assert!(
+        md.contains("| Case 1 | 2.00 | 1.60 | 1.0 | 118800 | 124720 |"),
+        "{md}"
+    );
+    assert!(md.contains("| 23.1 | 24 |"), "{md}");
+    assert!(
+        md.contains("| Case 2 | 1.50 | 1.20 | 1.5 | 74800 | 75658 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| 14.6 | 14 | 1.50 vs 7.48: fails (-80 %) | 0.000 / 0.000 |"),
+        "{md}"
+    );
+    assert!(md.contains("Case 2: the paper says the stable form is basically identical to Case 1's; L2 of s/s_max 0.000 against 0.100"), "{md}");
+    assert!(
+        md.contains("Case 1: T_N 23.1 h against the paper's 24 h (0.96 times): the same order."),
+        "{md}"
+    );
+    // Table 4: two of three cases, so the gradient is shown, not judged.
+    assert!(md.contains("not judged, a case is missing"), "{md}");
+    assert!(md.contains("- Case 3: still running"), "{md}");
+    for f in [
+        "report.md",
+        "cases.csv",
+        "fig11.png",
+        "fig11.svg",
+        "fig12.png",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // Without Case 1 there is no report.
+    let e = write(&cases[1..], &rows, None, &[], "Test", &out)
+        .err()
+        .unwrap();
+    assert!(e.contains("needs Case 1"), "{e}");
+    // The slope of Fig. 12: 0.5 / 2.5 per H for Case 1's shape, over its largest bin, 0.99
+    // (at x/H 2.45).
+    assert!((cases[0].slope_to(2.5) - 0.2 / 0.99).abs() < 1e-9);
+    let _: Vec<PathBuf> = r.files;
+}

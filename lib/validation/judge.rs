@@ -85,7 +85,8 @@ fn status(ok: bool, j: Judgement) -> Status {
     }
 }
 
-fn slope(x: &[f64], y: &[f64]) -> f64 {
+/// Least-squares slope of y over x (0 without spread in x).
+pub(crate) fn slope(x: &[f64], y: &[f64]) -> f64 {
     let n = x.len() as f64;
     let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
     let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();

@@ -183,14 +183,10 @@ impl CaseResult {
             .filter(|(x, _)| **x <= to)
             .map(|(a, b)| (*a, *b))
             .unzip();
-        let n = x.len() as f64;
-        if n < 2.0 {
+        if x.len() < 2 {
             return f64::NAN;
         }
-        let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-        let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
-        let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
-        sxy / sxx
+        super::judge::slope(&x, &y)
     }
 
     /// (L2, largest bin) of s/s_max against `other` over the bins they share.

@@ -71,9 +71,14 @@ pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
             &c,
             "pair_rolling",
             &pc.rolling,
-            "N m (rolling spring torque on i; zero without a rolling spring)",
+            "N (rolling spring force h of i, torque R_i h; zero without a rolling spring)",
         )?;
-        write_v3(&c, "wall_rolling", &wc.rolling, "N m (on the particle)")?;
+        write_v3(
+            &c,
+            "wall_rolling",
+            &wc.rolling,
+            "N (rolling spring force h of the particle, torque R h)",
+        )?;
 
         let r = match w.root().group("rng") {
             Ok(g) => g,

@@ -20,7 +20,7 @@ pub struct PairContacts {
     pub id_j: Vec<u64>,
     /// Tangential displacement of i relative to j [m].
     pub disp: Vec<V3>,
-    /// Rolling spring torque on i [N m] (zero unless the rolling law has a spring).
+    /// Rolling spring force h of i [N], its torque R_i h (zero unless the rolling law has a spring).
     pub rolling: Vec<V3>,
 }
 
@@ -32,7 +32,7 @@ pub struct WallContacts {
     pub wall: Vec<u32>,
     /// Tangential displacement [m].
     pub disp: Vec<V3>,
-    /// Rolling spring torque on the particle [N m].
+    /// Rolling spring force h of the particle [N], its torque R h.
     pub rolling: Vec<V3>,
 }
 

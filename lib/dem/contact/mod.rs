@@ -68,7 +68,7 @@ pub struct ContactOutput {
 pub struct ContactHistory {
     /// Tangential spring displacement of i relative to j [m].
     pub tangential: V3,
-    /// Rolling spring torque on i [N m] (elastic-plastic rolling; zero for laws without one).
+    /// Rolling spring force h of i [N], its torque R_i h (`epsd.rs`; zero for laws without one).
     pub rolling: V3,
 }
 
@@ -86,7 +86,7 @@ impl ContactHistory {
 /// A contact force law with a per-contact history.
 pub trait ContactLaw: Sync + Send {
     /// Evaluate the contact and update its history (the tangential spring displacement, rotated
-    /// into the current tangent plane and rescaled on Coulomb slip; the rolling spring torque).
+    /// into the current tangent plane and rescaled on Coulomb slip; the rolling spring).
     fn evaluate(
         &self,
         c: &ContactInput,

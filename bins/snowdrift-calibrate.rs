@@ -50,6 +50,13 @@ struct Args {
     /// Share of each run, at its end, over which the mean particle energy is time-averaged.
     #[arg(long, default_value_t = DEFAULT_WINDOW_FRACTION)]
     window_fraction: f64,
+    /// The storm the runs stand for: its snow depth [m] (with --storm-hours; default Case 1's
+    /// 100 mm in 24 h, Sect. 4.5).
+    #[arg(long)]
+    storm_depth_m: Option<f64>,
+    /// The storm's duration [h] (with --storm-depth-m).
+    #[arg(long)]
+    storm_hours: Option<f64>,
     /// Validate the scene and the runs, print the figures, write nothing.
     #[arg(long)]
     dry_run: bool,
@@ -147,6 +154,7 @@ fn main() -> ExitCode {
                 target_energy: a.target_energy,
                 target_run: a.target_run,
                 window_fraction: a.window_fraction,
+                storm: (a.storm_depth_m, a.storm_hours),
                 quiet: a.quiet,
                 dry_run: a.dry_run,
             })

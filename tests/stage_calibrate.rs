@@ -383,3 +383,52 @@ fn stage_calibrate_target_run_and_run_names() {
         "{err}"
     );
 }
+
+/// `--storm-depth-m` / `--storm-hours`: each run's simulated seconds against hours of the given
+/// storm (T_N = n_C / n_tN, Eq. 27, n_tN = depth rate x n0/h0): twice the depth in the same
+/// hours halves T_N, twice the hours doubles it; one without the other is refused.
+#[test]
+fn stage_calibrate_states_the_storm_hours_of_each_run() {
+    let d = tmpdir("storm");
+    let runs = make_runs(&d);
+    let out = d.join("out");
+    let hours = |extra: &[&str]| -> f64 {
+        let mut a = vec!["--dry-run"];
+        a.extend_from_slice(extra);
+        let (code, stdout, stderr) = run(&args(&quick_path(), &runs, &out, &a));
+        assert_eq!(code, 0, "{stderr}");
+        let line = stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with("run1:") && l.contains("stand for"))
+            .unwrap_or_else(|| panic!("{stdout}"));
+        println!("{line}");
+        let h: f64 = line
+            .split("stand for ")
+            .nth(1)
+            .and_then(|t| t.split(" h").next())
+            .and_then(|t| t.trim().parse().ok())
+            .unwrap();
+        assert!(line.contains("+-"), "{line}");
+        h
+    };
+    let base = hours(&[]);
+    let deep = hours(&["--storm-depth-m", "0.2", "--storm-hours", "24"]);
+    let long = hours(&["--storm-depth-m", "0.1", "--storm-hours", "48"]);
+    assert!(base > 0.0);
+    assert!((deep / base - 0.5).abs() < 0.01, "{deep} vs {base}");
+    assert!((long / base - 2.0).abs() < 0.01, "{long} vs {base}");
+    let (code, _, err) = run(&args(&quick_path(), &runs, &out, &["--storm-hours", "12"]));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--storm-hours needs --storm-depth-m"), "{err}");
+    let (code, _, err) = run(&args(
+        &quick_path(),
+        &runs,
+        &out,
+        &["--storm-depth-m=-1", "--storm-hours", "12"],
+    ));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--storm-depth-m -1: allowed values are > 0 [m]"),
+        "{err}"
+    );
+}

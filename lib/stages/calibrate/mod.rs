@@ -30,7 +30,7 @@ mod print;
 mod runs;
 
 pub use crate::diagnostics::window_mean;
-use print::{print_scene_figures, print_table3};
+use print::{print_scene_figures, print_storm_times, print_table3};
 pub use runs::{failed_run, particles_per_m_depth, read_run, run_name, RunSummary, FAILED_MARKER};
 
 /// Default share of each run (at its end) over which the mean particle energy is averaged.
@@ -50,8 +50,53 @@ pub struct CalibrateOptions {
     /// Run whose mean particle energy the compensated speed keeps (by directory name).
     pub target_run: Option<String>,
     pub window_fraction: f64,
+    /// The storm as (depth [m], duration [h]); (None, None): Case 1's 100 mm in 24 h.
+    pub storm: (Option<f64>, Option<f64>),
     pub quiet: bool,
     pub dry_run: bool,
+}
+
+/// The storm of `--storm-depth-m` and `--storm-hours`, both or neither.
+fn storm(o: &CalibrateOptions) -> Result<Snowfall, StageError> {
+    match o.storm {
+        (None, None) => Ok(Snowfall::cma_snowstorm_case1()),
+        (Some(d), Some(h)) => {
+            for (key, v, unit) in [("--storm-depth-m", d, "m"), ("--storm-hours", h, "h")] {
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err(StageError::bad_input(format!(
+                        "{key} {v}: allowed values are > 0 [{unit}]"
+                    )));
+                }
+            }
+            Ok(Snowfall::Duration {
+                depth_m: d,
+                duration_s: h * 3600.0,
+            })
+        }
+        (Some(_), None) => Err(StageError::bad_input(
+            "--storm-depth-m needs --storm-hours (the storm is a depth over a duration)",
+        )),
+        (None, Some(_)) => Err(StageError::bad_input(
+            "--storm-hours needs --storm-depth-m (the storm is a depth over a duration)",
+        )),
+    }
+}
+
+/// Relative standard deviation of the runs' n0/h0 (0 with fewer than two beds).
+fn per_m_spread(runs: &[RunSummary]) -> f64 {
+    let v: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| {
+            let h0 = r.scene.settle.initial_depth_m;
+            r.n0.filter(|&n| n > 0.0 && h0 > 0.0).map(|n| n / h0)
+        })
+        .collect();
+    if v.len() < 2 {
+        return 0.0;
+    }
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64;
+    var.sqrt() / m
 }
 
 fn bad(path: &Path, what: impl std::fmt::Display) -> StageError {
@@ -121,8 +166,8 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
         }
         runs.push(r);
     }
+    let snowfall = storm(o)?;
     let (per_m, per_m_src) = particles_per_m_depth(&scene.scene, &runs)?;
-    let snowfall = Snowfall::cma_snowstorm_case1();
     let figs =
         scene_figures(&scene.scene, per_m, &per_m_src, &snowfall).map_err(StageError::bad_input)?;
     let sweep: Vec<SweepPoint> = runs
@@ -195,11 +240,13 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
                 f.name, f.reason
             );
         }
+        print_storm_times(&snowfall, per_m, per_m_spread(&runs), &runs)?;
         print_scene_figures(
             &scene.scene.scene.name,
             &figs,
             scene.scene.couple.input_mode,
             scene.scene.couple.end_time_s,
+            &snowfall,
         );
         print_table3()?;
         if let Some(t) = &target {

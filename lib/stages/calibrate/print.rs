@@ -1,12 +1,67 @@
 //! What the stage tells the user about the scene's times (Eqs. 25-30) and about Table 3's own
 //! consistency, before it fits the sweep.
 
+use super::runs::RunSummary;
+use crate::calibration::scenario::Snowfall;
 use crate::calibration::scene_figures::SceneFigures;
 use crate::calibration::table3::{load_cases, table3_bookkeeping, BookkeepingAssumptions};
 use crate::cli::StageError;
 
-pub(super) fn print_scene_figures(name: &str, f: &SceneFigures, mode: u8, end_time_s: f64) {
-    println!("Eqs. (25)-(30) for scene '{name}' under the Case 1 storm (100 mm = 24 h, CMA):");
+/// "100 mm in 24.0 h" of a storm given by depth and duration, or its rate.
+pub(super) fn storm_text(s: &Snowfall) -> String {
+    match *s {
+        Snowfall::Duration {
+            depth_m,
+            duration_s,
+        } => format!("{:.0} mm in {:.1} h", depth_m * 1000.0, duration_s / 3600.0),
+        Snowfall::WaterEquivalentRate {
+            mm_per_h,
+            snow_density_kg_m3,
+        } => format!("{mm_per_h} mm/h water equivalent at {snow_density_kg_m3} kg/m^3"),
+    }
+}
+
+/// Per run: how many hours of the storm its simulated seconds stand for (Eq. 27), with the
+/// uncertainty of the count at the end (its spread over the last window of the run) and of
+/// n_tN (the spread of the beds' n0/h0, `per_m_rel_sd`), added in quadrature.
+pub(super) fn print_storm_times(
+    storm: &Snowfall,
+    per_m: f64,
+    per_m_rel_sd: f64,
+    runs: &[RunSummary],
+) -> Result<(), StageError> {
+    let n_tn = storm
+        .natural_rate_per_s(per_m)
+        .map_err(|e| StageError::bad_input(e.to_string()))?;
+    println!("Simulated time against the storm ({}):", storm_text(storm));
+    for r in runs {
+        let t_n_h = r.n_c / n_tn / 3600.0;
+        let rel = ((r.n_c_sd / r.n_c).powi(2) + per_m_rel_sd.powi(2)).sqrt();
+        println!(
+            "  {}: {:.3} simulated s stand for {t_n_h:.2} h +- {:.2} h of the storm (T_N = n_C / n_tN, Eq. 27; n_C {:.0} +- {:.0} over the window, n_tN {:.4} /s +- {:.1} %)",
+            r.name,
+            r.t_run_s,
+            t_n_h * rel,
+            r.n_c,
+            r.n_c_sd,
+            n_tn,
+            100.0 * per_m_rel_sd
+        );
+    }
+    Ok(())
+}
+
+pub(super) fn print_scene_figures(
+    name: &str,
+    f: &SceneFigures,
+    mode: u8,
+    end_time_s: f64,
+    storm: &Snowfall,
+) {
+    println!(
+        "Eqs. (25)-(30) for scene '{name}' under the storm of {}:",
+        storm_text(storm)
+    );
     println!(
         "  V_s = L W h0 = {:.4} x {:.4} x {:.4} = {:.4e} m^3; V_p = {:.4e} m^3",
         f.roof_length_m, f.span_m, f.h0_m, f.v_s_m3, f.v_p_m3

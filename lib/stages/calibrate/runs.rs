@@ -28,7 +28,27 @@ pub struct RunSummary {
     pub n0: Option<f64>,
     /// Particles on the roof at the end.
     pub n_c: f64,
+    /// Their standard deviation over the window the mean energy is taken on (the count's
+    /// uncertainty at the end).
+    pub n_c_sd: f64,
     pub mean_ke_j: f64,
+}
+
+/// Standard deviation of `v` over the samples with t in the last `fraction` of the run.
+fn window_sd(t: &[f64], v: &[f64], fraction: f64) -> f64 {
+    let (t0, t1) = (t[0], t[t.len() - 1]);
+    let from = t1 - fraction * (t1 - t0);
+    let w: Vec<f64> = t
+        .iter()
+        .zip(v)
+        .filter(|(t, _)| **t >= from)
+        .map(|(_, v)| *v)
+        .collect();
+    if w.len() < 2 {
+        return 0.0;
+    }
+    let m = w.iter().sum::<f64>() / w.len() as f64;
+    (w.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (w.len() - 1) as f64).sqrt()
 }
 
 fn column<'a>(ts: &'a TimeSeries, name: &str, file: &Path) -> Result<&'a [f64], StageError> {
@@ -170,6 +190,7 @@ pub fn read_run(
         t_run_s,
         n0: (mode != 3).then_some(on_roof[0]),
         n_c: on_roof[on_roof.len() - 1],
+        n_c_sd: window_sd(t, on_roof, window_fraction),
         mean_ke_j,
         scene,
     })

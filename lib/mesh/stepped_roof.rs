@@ -30,23 +30,26 @@ pub fn building_x(s: &Scene) -> [f64; 3] {
     [x0, x1, x1 + g.higher_roof_length_m]
 }
 
+/// The graded grid with the building masked solid: the grading anchors at every block face
+/// along the wind and at the ground and every base and top, the roof cap spans the building.
 pub fn build(s: &Scene) -> Grid {
     let g = &s.geometry;
     let m = &s.mesh;
-    let [x0, x1, x2] = building_x(s);
+    let building = g.building();
+    let (x_lo, x_hi) = building.extent_x();
     let gx = Grading {
         lo: 0.0,
         hi: g.domain_length_m,
-        anchors: vec![x0, x1, x2],
+        anchors: building.faces_x(),
         min_cell: m.min_cell_m,
         max_cell: m.max_cell_m,
         growth: m.growth_ratio,
-        caps: vec![(x0, x2, m.roof_max_cell_m)],
+        caps: vec![(x_lo, x_hi, m.roof_max_cell_m)],
     };
     let gz = Grading {
         lo: 0.0,
         hi: g.domain_height_m,
-        anchors: vec![0.0, g.lower_roof_height_m, g.higher_roof_height_m],
+        anchors: building.levels_z(),
         min_cell: m.min_cell_m,
         max_cell: m.max_cell_m,
         growth: m.growth_ratio,
@@ -57,8 +60,9 @@ pub fn build(s: &Scene) -> Grid {
         gz.faces_within(MAX_ADJACENT_RATIO),
         g.span_m,
     );
-    grid.mark_solid_box(x0, x1, 0.0, g.lower_roof_height_m);
-    grid.mark_solid_box(x1, x2, 0.0, g.higher_roof_height_m);
+    for b in &building.blocks {
+        grid.mark_solid_box(b.x0_m, b.x1_m, b.base_m, b.height_m);
+    }
     grid
 }
 

@@ -3,6 +3,7 @@
 //! `Scene::load` returns the parsed scene together with its text and fingerprint, which every
 //! checkpoint records so that a file written for another scene is refused by name.
 
+pub mod building;
 mod error;
 mod materials;
 pub mod reference;

@@ -111,6 +111,31 @@ fn rules_of(s: &Scene, c: &Checker) -> Result<(), SceneError> {
         g.domain_length_m > building_end,
         format!("must exceed the building's downwind end at x = {building_end} m"),
     )?;
+    // The blocks the mesh and the walls are built from (lib/scene/building.rs): for the stepped
+    // keys block 0 is the lower roof and block 1 the higher roof.
+    if c.record.is_none() {
+        if let Err(e) = g
+            .building()
+            .check(g.domain_length_m, g.domain_height_m, s.mesh.min_cell_m)
+        {
+            let key = match e.index {
+                0 => "geometry.lower_roof_length_m",
+                _ => "geometry.higher_roof_length_m",
+            };
+            let value = match e.index {
+                0 => g.lower_roof_length_m,
+                _ => g.higher_roof_length_m,
+            };
+            return Err(SceneError::Range {
+                file: c.file.to_path_buf(),
+                key: key.into(),
+                value: format!("{value}"),
+                allowed: format!(
+                    "{e} (block 0 is the lower roof, block 1 the higher roof of the stepped keys)"
+                ),
+            });
+        }
+    }
     c.range(
         "dem.coarse_grain_factor",
         s.dem.coarse_grain_factor,

@@ -75,8 +75,9 @@ REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(if 
 
 # The paper's cases (Table 3 Cases 1-4, Table 4; issue 26): one validate chain each, cheapest
 # first, so an interrupted set resumes where it stopped. SCALE=cg2 runs the coarse-grained twins.
-# A case that fails its criteria does not stop the set: out/paper/status[-cg2].tsv lists each
-# case's exit (0 pass, 1 a criterion failed, 2 bad input, 3 numerical failure) and its report.
+# A case that fails does not stop the set: out/paper/status[-cg2].tsv lists each case's make
+# exit (0 every criterion passed; 2 a criterion or a stage failed: its report and the log say
+# which) and its report.
 SCALE ?= full
 ifeq ($(filter full cg2,$(SCALE)),)
 $(error SCALE = $(SCALE): allowed values are full and cg2)

@@ -123,8 +123,11 @@ impl CaseResult {
             .unwrap_or_default();
         let (table, case, label) = paper_case(&name)
             .ok_or_else(|| format!("{}: not one of the paper's cases", scene_path.display()))?;
-        let profile = Profile::read(&out.join("profile"))?;
         let csv = out.join("profile/profile.csv");
+        if !csv.exists() {
+            return Err(format!("not run yet (no {})", csv.display()));
+        }
+        let profile = Profile::read(&out.join("profile"))?;
         let text = std::fs::read_to_string(&csv).map_err(|e| format!("{}: {e}", csv.display()))?;
         let s = column(&text, "s_m").ok_or_else(|| format!("{}: no column s_m", csv.display()))?;
         let smax = s.iter().cloned().fold(0.0, f64::max);

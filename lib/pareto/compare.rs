@@ -62,12 +62,8 @@ pub(crate) fn read_json(path: &Path) -> Result<serde_json::Value, String> {
 /// `particles_on_roof` of the last row of a coupled run's diagnostics.csv.
 fn last_on_roof(csv: &Path) -> Option<f64> {
     let text = std::fs::read_to_string(csv).ok()?;
-    let mut lines = text.lines();
-    let col = lines
-        .next()?
-        .split(',')
-        .position(|h| h.starts_with("particles_on_roof"))?;
-    lines.last()?.split(',').nth(col)?.trim().parse().ok()
+    let cols = crate::report::csv_columns(&text, &["particles_on_roof"]).ok()?;
+    cols[0].last().copied()
 }
 
 /// Leading bins below [`BARE_S_OVER_SD`], as a length in H (bins of equal width).

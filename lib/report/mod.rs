@@ -12,7 +12,7 @@ pub mod line_chart;
 pub mod progress;
 pub mod strip;
 
-pub use csv_table::csv_text;
+pub use csv_table::{csv_columns, csv_text};
 pub use field_map::{canvas_size, plot_pixels, sample_at, write_field_map, FieldMap};
 pub use line_chart::{
     series_colour_hex, tick_label, write_line_chart, LegendCorner, LineChart, MarkedPoint, Series,

@@ -61,49 +61,7 @@ fn metrics(dir: &Path) -> Result<Metrics, StageError> {
 
 /// A CSV with a header line (after `#` comments): the named columns as numbers.
 fn csv_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, StageError> {
-    let text = read(path)?;
-    let mut lines = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.is_empty());
-    let header: Vec<String> = lines
-        .next()
-        .ok_or_else(|| bad(path, "empty file"))?
-        .split(',')
-        // "time [s]" -> "time": the unit is for people.
-        .map(|h| h.split(" [").next().unwrap_or(h).trim().to_string())
-        .collect();
-    let idx: Vec<usize> = names
-        .iter()
-        .map(|n| {
-            header.iter().position(|h| h == n).ok_or_else(|| {
-                bad(
-                    path,
-                    format!("no column `{n}`; the header has {}", header.join(", ")),
-                )
-            })
-        })
-        .collect::<Result<_, _>>()?;
-    let mut cols = vec![Vec::new(); names.len()];
-    for (row, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').collect();
-        for (c, &j) in idx.iter().enumerate() {
-            let v = cells
-                .get(j)
-                .and_then(|t| t.trim().parse::<f64>().ok())
-                .ok_or_else(|| {
-                    bad(
-                        path,
-                        format!(
-                            "data row {}: column `{}` is not a number",
-                            row + 1,
-                            names[c]
-                        ),
-                    )
-                })?;
-            cols[c].push(v);
-        }
-    }
-    Ok(cols)
+    crate::report::csv_columns(&read(path)?, names).map_err(|e| bad(path, e))
 }
 
 fn balance(run: &Path) -> Result<(Vec<BalanceRow>, f64), StageError> {

@@ -11,8 +11,10 @@
 use crate::calibration::equations::{inequality_30, lambda_n, t_n, Inequality30};
 use crate::calibration::scenario::Snowfall;
 use crate::diagnostics::window_mean;
-use crate::pareto::accuracy::Profile;
-use crate::report::{csv_text, write_line_chart, LegendCorner, LineChart, Series, SeriesKind};
+use crate::pareto::compare::read_json;
+use crate::report::{
+    csv_columns, csv_text, write_line_chart, LegendCorner, LineChart, Series, SeriesKind,
+};
 use crate::scene::Scene;
 use std::path::{Path, PathBuf};
 
@@ -100,17 +102,10 @@ pub struct CaseResult {
     pub mean_ke_j: f64,
 }
 
-fn column(text: &str, name: &str) -> Option<Vec<f64>> {
-    let mut lines = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.is_empty());
-    let j = lines
-        .next()?
-        .split(',')
-        .position(|h| h.split(" [").next().unwrap_or(h).trim() == name)?;
-    lines
-        .map(|l| l.split(',').nth(j).and_then(|v| v.trim().parse().ok()))
-        .collect()
+/// The named columns of the CSV file at `path`.
+fn columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    csv_columns(&text, names).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 impl CaseResult {
@@ -127,28 +122,21 @@ impl CaseResult {
         if !csv.exists() {
             return Err(format!("not run yet (no {})", csv.display()));
         }
-        let profile = Profile::read(&out.join("profile"))?;
-        let text = std::fs::read_to_string(&csv).map_err(|e| format!("{}: {e}", csv.display()))?;
-        let s = column(&text, "s_m").ok_or_else(|| format!("{}: no column s_m", csv.display()))?;
+        let [x_over_h, s]: [Vec<f64>; 2] = columns(&csv, &["x_over_h", "s_m"])?
+            .try_into()
+            .expect("two columns asked, two read");
         let smax = s.iter().cloned().fold(0.0, f64::max);
         if !(smax > 0.0) {
             return Err(format!("{}: no snow on the roof", csv.display()));
         }
-        let mpath = out.join("profile/metrics.json");
-        let m: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(&mpath).map_err(|e| format!("{}: {e}", mpath.display()))?,
-        )
-        .map_err(|e| format!("{}: {e}", mpath.display()))?;
-        let t_stable_s = m.pointer("/stable/t_stable_s").and_then(|v| v.as_f64());
+        let t_stable_s = read_json(&out.join("profile/metrics.json"))?
+            .pointer("/stable/t_stable_s")
+            .and_then(|v| v.as_f64());
         let dpath = out.join("run/diagnostics.csv");
-        let d = std::fs::read_to_string(&dpath).map_err(|e| format!("{}: {e}", dpath.display()))?;
-        let need =
-            |n: &str| column(&d, n).ok_or_else(|| format!("{}: no column {n}", dpath.display()));
-        let (t, on_roof, ke) = (
-            need("time")?,
-            need("particles_on_roof")?,
-            need("ke_mean_j")?,
-        );
+        let [t, on_roof, ke]: [Vec<f64>; 3] =
+            columns(&dpath, &["time", "particles_on_roof", "ke_mean_j"])?
+                .try_into()
+                .expect("three columns asked, three read");
         if t.is_empty() {
             return Err(format!("{}: no rows", dpath.display()));
         }
@@ -169,7 +157,7 @@ impl CaseResult {
             },
             t_end_s: t[t.len() - 1],
             t_stable_s,
-            x_over_h: profile.x_over_h,
+            x_over_h,
             s_over_smax: s.iter().map(|v| v / smax).collect(),
             n0: on_roof[0] * per_slab,
             n_c: on_roof[on_roof.len() - 1] * per_slab,

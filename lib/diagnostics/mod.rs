@@ -4,4 +4,4 @@
 pub mod cost;
 mod series;
 
-pub use series::{window_mean, TimeSeries};
+pub use series::{window_mean, window_std, TimeSeries};

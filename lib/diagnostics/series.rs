@@ -114,9 +114,9 @@ impl Checkpoint for TimeSeries {
     }
 }
 
-/// Time average of `v(t)` (trapezoidal) over the last `fraction` of the sampled time span; a
-/// single sample in the window is returned as it is.
-pub fn window_mean(t: &[f64], v: &[f64], fraction: f64) -> Result<f64, String> {
+/// Index of the first sample of the last `fraction` of the sampled time span of `t`, after
+/// checking `t` and `v` (same length, t strictly increasing, fraction in (0, 1]).
+fn window_start(t: &[f64], v: &[f64], fraction: f64) -> Result<usize, String> {
     if t.is_empty() || t.len() != v.len() {
         return Err(format!("{} times and {} values", t.len(), v.len()));
     }
@@ -128,10 +128,15 @@ pub fn window_mean(t: &[f64], v: &[f64], fraction: f64) -> Result<f64, String> {
     }
     let (t0, t1) = (t[0], t[t.len() - 1]);
     let start = t1 - fraction * (t1 - t0);
-    let first = t
-        .iter()
+    Ok(t.iter()
         .position(|&x| x >= start - 1e-12 * t1.abs().max(1.0))
-        .unwrap_or(0);
+        .unwrap_or(0))
+}
+
+/// Time average of `v(t)` (trapezoidal) over the last `fraction` of the sampled time span; a
+/// single sample in the window is returned as it is.
+pub fn window_mean(t: &[f64], v: &[f64], fraction: f64) -> Result<f64, String> {
+    let first = window_start(t, v, fraction)?;
     if first == t.len() - 1 {
         return Ok(v[first]);
     }
@@ -142,4 +147,46 @@ pub fn window_mean(t: &[f64], v: &[f64], fraction: f64) -> Result<f64, String> {
         span += dt;
     }
     Ok(area / span)
+}
+
+/// Sample standard deviation of `v` over the samples of the same window as [`window_mean`]'s
+/// (0 for a single sample).
+pub fn window_std(t: &[f64], v: &[f64], fraction: f64) -> Result<f64, String> {
+    let w = &v[window_start(t, v, fraction)?..];
+    if w.len() < 2 {
+        return Ok(0.0);
+    }
+    let m = w.iter().sum::<f64>() / w.len() as f64;
+    Ok((w.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (w.len() - 1) as f64).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn window_std_takes_window_means_samples() {
+        // t = 0..10 s; the last 20 % holds t = 8, 9, 10 with v = 1, 3, 5: mean 3, sd 2.
+        let t: Vec<f64> = (0..=10).map(f64::from).collect();
+        let mut v = vec![100.0; 11];
+        v[8..].copy_from_slice(&[1.0, 3.0, 5.0]);
+        assert_eq!(window_std(&t, &v, 0.2).unwrap(), 2.0);
+        assert_eq!(window_mean(&t, &v, 0.2).unwrap(), 3.0);
+        assert_eq!(window_std(&t, &v, 0.01).unwrap(), 0.0);
+        assert!(window_std(&t, &v[..3], 0.2).is_err());
+    }
+
+    #[test]
+    fn a_series_conforms_to_new_columns_blank_for_old_rows() {
+        let mut old = TimeSeries::new(&[("time", "s"), ("n", "1")]);
+        old.push(&[0.0, 5.0]);
+        old.push(&[1.0, 6.0]);
+        let now = TimeSeries::new(&[("time", "s"), ("owed", "1"), ("n", "1")]);
+        let mut c = old.conform_to(&now);
+        assert_eq!(c.columns, now.columns);
+        assert_eq!(c.column("n").unwrap(), &[5.0, 6.0]);
+        assert!(c.column("owed").unwrap().iter().all(|v| v.is_nan()));
+        c.push(&[2.0, 0.0, 7.0]);
+        assert_eq!(c.len(), 3);
+    }
 }

@@ -31,7 +31,9 @@ mod runs;
 
 pub use crate::diagnostics::window_mean;
 use print::{print_scene_figures, print_storm_times, print_table3};
-pub use runs::{failed_run, particles_per_m_depth, read_run, run_name, RunSummary, FAILED_MARKER};
+pub use runs::{
+    bed_densities, failed_run, particles_per_m_depth, read_run, run_name, RunSummary, FAILED_MARKER,
+};
 
 /// Default share of each run (at its end) over which the mean particle energy is averaged.
 pub const DEFAULT_WINDOW_FRACTION: f64 = 0.5;
@@ -84,13 +86,7 @@ fn storm(o: &CalibrateOptions) -> Result<Snowfall, StageError> {
 
 /// Relative standard deviation of the runs' n0/h0 (0 with fewer than two beds).
 fn per_m_spread(runs: &[RunSummary]) -> f64 {
-    let v: Vec<f64> = runs
-        .iter()
-        .filter_map(|r| {
-            let h0 = r.scene.settle.initial_depth_m;
-            r.n0.filter(|&n| n > 0.0 && h0 > 0.0).map(|n| n / h0)
-        })
-        .collect();
+    let v = bed_densities(runs);
     if v.len() < 2 {
         return 0.0;
     }

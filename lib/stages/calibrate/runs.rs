@@ -8,7 +8,7 @@ use crate::calibration::particle_volume_mean;
 use crate::calibration::table3::case1_solid_fraction;
 use crate::checkpoint::{latest_in, CheckpointReader, Clock, Stage};
 use crate::cli::StageError;
-use crate::diagnostics::{window_mean, TimeSeries};
+use crate::diagnostics::{window_mean, window_std, TimeSeries};
 use crate::scene::{LoadedScene, Scene};
 use std::path::{Path, PathBuf};
 
@@ -32,23 +32,6 @@ pub struct RunSummary {
     /// uncertainty at the end).
     pub n_c_sd: f64,
     pub mean_ke_j: f64,
-}
-
-/// Standard deviation of `v` over the samples with t in the last `fraction` of the run.
-fn window_sd(t: &[f64], v: &[f64], fraction: f64) -> f64 {
-    let (t0, t1) = (t[0], t[t.len() - 1]);
-    let from = t1 - fraction * (t1 - t0);
-    let w: Vec<f64> = t
-        .iter()
-        .zip(v)
-        .filter(|(t, _)| **t >= from)
-        .map(|(_, v)| *v)
-        .collect();
-    if w.len() < 2 {
-        return 0.0;
-    }
-    let m = w.iter().sum::<f64>() / w.len() as f64;
-    (w.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (w.len() - 1) as f64).sqrt()
 }
 
 fn column<'a>(ts: &'a TimeSeries, name: &str, file: &Path) -> Result<&'a [f64], StageError> {
@@ -190,10 +173,21 @@ pub fn read_run(
         t_run_s,
         n0: (mode != 3).then_some(on_roof[0]),
         n_c: on_roof[on_roof.len() - 1],
-        n_c_sd: window_sd(t, on_roof, window_fraction),
+        n_c_sd: window_std(t, on_roof, window_fraction)
+            .map_err(|e| bad(&file, format!("/diagnostics: {e}")))?,
         mean_ke_j,
         scene,
     })
+}
+
+/// n0/h0 [particles per m of depth] of each run with an initial bed.
+pub fn bed_densities(runs: &[RunSummary]) -> Vec<f64> {
+    runs.iter()
+        .filter_map(|r| {
+            let h0 = r.scene.settle.initial_depth_m;
+            r.n0.filter(|&n| n > 0.0 && h0 > 0.0).map(|n| n / h0)
+        })
+        .collect()
 }
 
 /// Particles per metre of settled depth: the mean n0/h0 of the runs with an initial bed, else
@@ -202,13 +196,7 @@ pub fn particles_per_m_depth(
     scene: &Scene,
     runs: &[RunSummary],
 ) -> Result<(f64, String), StageError> {
-    let measured: Vec<f64> = runs
-        .iter()
-        .filter_map(|r| {
-            let h0 = r.scene.settle.initial_depth_m;
-            r.n0.filter(|&n| n > 0.0 && h0 > 0.0).map(|n| n / h0)
-        })
-        .collect();
+    let measured = bed_densities(runs);
     if !measured.is_empty() {
         return Ok((
             measured.iter().sum::<f64>() / measured.len() as f64,

@@ -165,3 +165,72 @@ fn epsd_resists_torsion() {
     let o = EpsdRolling.torques(&c, &mut h);
     assert!(o.torque_i[2] < 0.0 && o.torque_i[0] == 0.0 && o.torque_i[1] == 0.0);
 }
+
+/// The constant directional torque below its one-step cap is the linear dashpot c = m R on each
+/// side, and that is what it hands to the point-implicit block: its own-spin derivative.
+#[test]
+fn cdt_block_dashpot_is_its_own_spin_derivative_below_the_cap() {
+    let (m, ii) = sphere();
+    let (ri, rj) = (R, 1.2e-3);
+    let ij = 1.0 / (0.4 * m * (rj / R).powi(3) * rj * rj);
+    let base = RollingInput {
+        mu_r: MU_R,
+        f_cap: 4e-4,
+        k_n: 2e3,
+        n: [0.0, 0.0, 1.0],
+        w_rel: [1e-3, -2e-3, 5e-4],
+        r_i: ri,
+        r_j: rj,
+        r_star: ri * rj / (ri + rj),
+        inv_inertia_i: ii,
+        inv_inertia_j: ij,
+        dt: 1e-6,
+    };
+    let out = CdtRolling.torques(&base, &mut [0.0; 3]);
+    // Capped: m = 1 / (dt (R_i/I_i + R_j/I_j)) by hand.
+    let m_hand = 1.0 / (1e-6 * (ri * ii + rj * ij));
+    assert!((out.c_i / (m_hand * ri) - 1.0).abs() < 1e-12, "{} {}", out.c_i, m_hand * ri);
+    assert!((out.c_j / (m_hand * rj) - 1.0).abs() < 1e-12);
+    let e = 1e-6;
+    for k in 0..3 {
+        let at = |d: f64| {
+            let mut w = base.w_rel;
+            w[k] += d; // w_i up by d (or w_j down by d)
+            CdtRolling.torques(&RollingInput { w_rel: w, ..base }, &mut [0.0; 3])
+        };
+        let (p, q) = (at(e), at(-e));
+        let dti = (p.torque_i[k] - q.torque_i[k]) / (2.0 * e);
+        // w_rel = w_i - w_j: d/dw_j = -d/dw_rel.
+        let dtj = -(p.torque_j[k] - q.torque_j[k]) / (2.0 * e);
+        assert!((dti + out.c_i).abs() < 1e-9 * out.c_i, "{dti} vs -{}", out.c_i);
+        assert!((dtj + out.c_j).abs() < 1e-9 * out.c_j, "{dtj} vs -{}", out.c_j);
+    }
+}
+
+/// A grain held by six fixed partners through the constant directional torque below its cap:
+/// each contact alone stops the spin in one step, so explicitly the six together reverse it
+/// fivefold (w -> -5 w); through the implicit block the step gives w / 7 (by hand:
+/// dw = -6 w / (1 + 6)), the same sign, decaying.
+#[test]
+fn cdt_through_the_implicit_block_cannot_overshoot_at_many_contacts() {
+    use snowdrift::dem::implicit::DampingBlock;
+    let (m, ii) = sphere();
+    let dt = 1e-6;
+    let w0 = 1e-3;
+    let c = RollingInput {
+        w_rel: [w0, 0.0, 0.0],
+        ..wall_input(4e-4, 2e3, w0, dt)
+    };
+    let one = CdtRolling.torques(&c, &mut [0.0; 3]);
+    let torque = 6.0 * one.torque_i[0];
+    let explicit = w0 + dt * ii * torque;
+    let mut b = DampingBlock::default();
+    for _ in 0..6 {
+        b.add([0.0, 0.0, 1.0], 0.0, 0.0, one.c_i);
+    }
+    let (_, dw) = b.factor(m, ii, R, dt).kick(dt, [0.0; 3], [torque, 0.0, 0.0]);
+    let implicit = w0 + dw[0];
+    println!("six cdt contacts, one step from {w0}: explicit {explicit:.4e}, implicit {implicit:.4e}");
+    assert!((explicit / w0 + 5.0).abs() < 1e-9);
+    assert!((implicit / w0 - 1.0 / 7.0).abs() < 1e-9);
+}

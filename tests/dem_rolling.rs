@@ -20,7 +20,6 @@ fn wall_input(f: f64, k_n: f64, w: f64, dt: f64) -> RollingInput {
         mu_r: MU_R,
         f_cap: f,
         k_n,
-        n: [0.0, 0.0, 1.0],
         w_rel: [w, 0.0, 0.0],
         r_i: R,
         r_j: 0.0,
@@ -69,7 +68,6 @@ fn epsd_mobilised_equals_the_constant_directional_torque() {
         mu_r: MU_R,
         f_cap: 3e-4,
         k_n: 2e3,
-        n: [0.0, 0.6, 0.8],
         w_rel: w,
         r_i: ri,
         r_j: rj,
@@ -177,7 +175,6 @@ fn cdt_block_dashpot_is_its_own_spin_derivative_below_the_cap() {
         mu_r: MU_R,
         f_cap: 4e-4,
         k_n: 2e3,
-        n: [0.0, 0.0, 1.0],
         w_rel: [1e-3, -2e-3, 5e-4],
         r_i: ri,
         r_j: rj,
@@ -189,7 +186,12 @@ fn cdt_block_dashpot_is_its_own_spin_derivative_below_the_cap() {
     let out = CdtRolling.torques(&base, &mut [0.0; 3]);
     // Capped: m = 1 / (dt (R_i/I_i + R_j/I_j)) by hand.
     let m_hand = 1.0 / (1e-6 * (ri * ii + rj * ij));
-    assert!((out.c_i / (m_hand * ri) - 1.0).abs() < 1e-12, "{} {}", out.c_i, m_hand * ri);
+    assert!(
+        (out.c_i / (m_hand * ri) - 1.0).abs() < 1e-12,
+        "{} {}",
+        out.c_i,
+        m_hand * ri
+    );
     assert!((out.c_j / (m_hand * rj) - 1.0).abs() < 1e-12);
     let e = 1e-6;
     for k in 0..3 {
@@ -202,8 +204,16 @@ fn cdt_block_dashpot_is_its_own_spin_derivative_below_the_cap() {
         let dti = (p.torque_i[k] - q.torque_i[k]) / (2.0 * e);
         // w_rel = w_i - w_j: d/dw_j = -d/dw_rel.
         let dtj = -(p.torque_j[k] - q.torque_j[k]) / (2.0 * e);
-        assert!((dti + out.c_i).abs() < 1e-9 * out.c_i, "{dti} vs -{}", out.c_i);
-        assert!((dtj + out.c_j).abs() < 1e-9 * out.c_j, "{dtj} vs -{}", out.c_j);
+        assert!(
+            (dti + out.c_i).abs() < 1e-9 * out.c_i,
+            "{dti} vs -{}",
+            out.c_i
+        );
+        assert!(
+            (dtj + out.c_j).abs() < 1e-9 * out.c_j,
+            "{dtj} vs -{}",
+            out.c_j
+        );
     }
 }
 
@@ -228,9 +238,13 @@ fn cdt_through_the_implicit_block_cannot_overshoot_at_many_contacts() {
     for _ in 0..6 {
         b.add([0.0, 0.0, 1.0], 0.0, 0.0, one.c_i);
     }
-    let (_, dw) = b.factor(m, ii, R, dt).kick(dt, [0.0; 3], [torque, 0.0, 0.0]);
+    let (_, dw) = b
+        .factor(m, ii, R, dt)
+        .kick(dt, [0.0; 3], [torque, 0.0, 0.0]);
     let implicit = w0 + dw[0];
-    println!("six cdt contacts, one step from {w0}: explicit {explicit:.4e}, implicit {implicit:.4e}");
+    println!(
+        "six cdt contacts, one step from {w0}: explicit {explicit:.4e}, implicit {implicit:.4e}"
+    );
     assert!((explicit / w0 + 5.0).abs() < 1e-9);
     assert!((implicit / w0 - 1.0 / 7.0).abs() < 1e-9);
 }

@@ -126,7 +126,6 @@ impl<C: CohesionLaw, R: RollingLaw> ContactLaw for HertzMindlin<C, R> {
                 mu_r: p.mu_r,
                 f_cap,
                 k_n: (2.0 / 3.0) * s_n,
-                n,
                 w_rel: c.w_rel,
                 r_i: c.r_i,
                 r_j: c.r_j,

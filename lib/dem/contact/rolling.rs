@@ -22,8 +22,6 @@ pub struct RollingInput {
     pub f_cap: f64,
     /// Secant normal stiffness F_el / delta [N/m] (EPSD's rolling stiffness scales with it).
     pub k_n: f64,
-    /// Unit normal from j to i.
-    pub n: V3,
     /// w_i - w_j [rad/s].
     pub w_rel: V3,
     pub r_i: f64,

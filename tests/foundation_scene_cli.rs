@@ -208,3 +208,77 @@ fn inflow_box_outside_the_domain_is_refused_by_key() {
         "{err}"
     );
 }
+
+/// Issue 26, bad input: a given insertion box (`couple.inflow_box_x_m`, `inflow_box_z_m`) is
+/// refused when it reaches into the building, leaves the domain, comes alone, is too thin for
+/// a parcel or is given without inflow; one over the roof's front is accepted.
+#[test]
+fn a_given_inflow_box_is_checked_by_key() {
+    let with_box = |x: &str, z: &str, mode: &str| {
+        let keys = [x, z]
+            .iter()
+            .zip(["inflow_box_x_m", "inflow_box_z_m"])
+            .filter(|(v, _)| !v.is_empty())
+            .map(|(v, k)| format!("{k} = {v}\n"))
+            .collect::<String>();
+        quick_text().replace(
+            "input_mode = 1",
+            &format!("input_mode = {mode}\ninflow_rate_per_s = 5000.0\n{keys}"),
+        )
+    };
+    let cases = [
+        // (x, z, mode, what stderr must name)
+        (
+            "[1.4, 1.6]",
+            "[0.25, 0.4]",
+            "2",
+            vec!["couple.inflow_box_x_m", "[1.4, 1.6]", "the lower roof"],
+        ),
+        (
+            "[2.3, 2.5]",
+            "[0.5, 0.8]",
+            "2",
+            vec!["couple.inflow_box_x_m", "the higher roof"],
+        ),
+        (
+            "[1.5, 1.6]",
+            "[0.32, 2.6]",
+            "2",
+            vec!["couple.inflow_box_z_m", "[0.32, 2.6]", "2.5"],
+        ),
+        (
+            "[1.5, 1.6]",
+            "[0.32, 0.325]",
+            "2",
+            vec!["couple.inflow_box_z_m", "two of the largest parcel"],
+        ),
+        (
+            "[1.5, 1.6]",
+            "",
+            "2",
+            vec!["couple.inflow_box_x_m", "only with couple.inflow_box_z_m"],
+        ),
+        (
+            "[1.5, 1.6]",
+            "[0.32, 0.4]",
+            "1",
+            vec!["couple.inflow_box_x_m", "couple.input_mode 2 or 3"],
+        ),
+    ];
+    for (i, (x, z, mode, names)) in cases.iter().enumerate() {
+        let mut text = with_box(x, z, mode);
+        if *mode == "1" {
+            text = text.replace("inflow_rate_per_s = 5000.0\n", "");
+        }
+        let d = tmpdir(&format!("inflow-box-{i}"));
+        let (code, err) = run_mesh(&d, &text);
+        assert_eq!(code, 2, "case {i}: stderr: {err}");
+        for n in names {
+            assert!(err.contains(n), "case {i}: {n:?} not named: {err}");
+        }
+        assert!(!d.join("mesh.h5").exists());
+    }
+    let d = tmpdir("inflow-box-ok");
+    let (code, err) = run_mesh(&d, &with_box("[1.5, 1.6]", "[0.32, 0.4]", "2"));
+    assert_eq!(code, 0, "a box over the roof's front: {err}");
+}

@@ -515,3 +515,36 @@ fn couple(c: &Case, extra: &[&str]) -> (i32, String) {
     args.extend_from_slice(extra);
     run(COUPLE, &args)
 }
+
+/// Issue 26: `couple.inflow_box_x_m` / `inflow_box_z_m` place the inflow where the scene says,
+/// here over the front of the tiny roof (x 1.5-1.62 m, top 0.3 m, bed 8 mm): every parcel
+/// inserted in the first CFD steps is in that box (they start at rest and move micrometres).
+#[test]
+fn the_inflow_enters_in_the_box_the_scene_gives() {
+    let (x, z) = ([1.51, 1.55], [0.33, 0.37]);
+    let c = prepare(
+        "box",
+        &format!("inflow_box_x_m = {x:?}\ninflow_box_z_m = {z:?}\nspinup_time_s = 0.0"),
+    );
+    let run_dir = c.dir.join("run");
+    let (code, o) = couple(&c, &["--max-cfd-steps", "3"]);
+    assert_eq!(code, 75, "{o}");
+    let f = latest_in(&run_dir, "ckpt").unwrap();
+    let r = CheckpointReader::open(&f, &[Stage::Couple]).unwrap();
+    let ts: TimeSeries = r.restore().unwrap();
+    let inserted = ts.last("particles_inserted").unwrap() as usize;
+    let p = restore_dem(&r).unwrap().particles;
+    let tol = 1e-4;
+    let in_box = p
+        .pos
+        .iter()
+        .filter(|q| {
+            q[0] > x[0] - tol && q[0] < x[1] + tol && q[2] > z[0] - tol && q[2] < z[1] + tol
+        })
+        .count();
+    let above_bed = p.pos.iter().filter(|q| q[2] > 0.32).count();
+    println!("{inserted} inserted, {in_box} in the box, {above_bed} above the bed");
+    assert!(inserted > 0, "the inflow inserted nothing: {o}");
+    assert_eq!(in_box, inserted, "parcels outside the box");
+    assert_eq!(above_bed, inserted, "a parcel entered elsewhere");
+}

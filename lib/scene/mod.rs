@@ -76,6 +76,21 @@ impl Scene {
         Ok(scene)
     }
 
+    /// The inflow's insertion box [m] (min, max corners, x y z) across the slab: the scene's
+    /// `couple.inflow_box_x_m` and `inflow_box_z_m` where given, else the default just upwind
+    /// of the windward block (coupling::inflow::insertion_box).
+    pub fn inflow_box(&self) -> ([f64; 3], [f64; 3]) {
+        let span = self.geometry.span_m;
+        match (self.couple.inflow_box_x_m, self.couple.inflow_box_z_m) {
+            (Some([x0, x1]), Some([z0, z1])) => ([x0, 0.0, z0], [x1, span, z1]),
+            _ => {
+                let building = self.geometry.building();
+                let w = building.windward_block();
+                crate::coupling::inflow::insertion_box(w.x0_m, w.height_m, span)
+            }
+        }
+    }
+
     pub fn fingerprint(&self) -> String {
         let canonical = toml::to_string(self).expect("a scene always serialises");
         let digest = Sha256::digest(canonical.as_bytes());

@@ -315,6 +315,15 @@ pub struct Couple {
     /// Particles inserted per second upstream in modes 2 and 3 [1/s] (Table 3: n_t).
     #[serde(default)]
     pub inflow_rate_per_s: f64,
+    /// Streamwise extent [x0, x1] of the inflow's insertion box [m from the inlet], with
+    /// `inflow_box_z_m`. Left out, the box lies just upwind of the windward wall, from
+    /// x0 - 0.25 h to x0 of the windward block (coupling::inflow::insertion_box).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inflow_box_x_m: Option<[f64; 2]>,
+    /// Vertical extent [z0, z1] of the inflow's insertion box [m above the ground], with
+    /// `inflow_box_x_m`. Left out, 1.1 h to 1.3 h of the windward block's top h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inflow_box_z_m: Option<[f64; 2]>,
     /// Drag law by name. Default the paper's Eqs. (6-8).
     #[serde(default = "d::drag")]
     pub drag: String,

@@ -34,6 +34,32 @@ impl Checker<'_> {
             })
         }
     }
+    /// `range` for a key holding [lo, hi] (or left out), shown as written.
+    fn pair(
+        &self,
+        key: &str,
+        v: Option<[f64; 2]>,
+        ok: bool,
+        allowed: impl Into<String>,
+    ) -> Result<(), SceneError> {
+        if let Some(r) = &self.record {
+            r.borrow_mut().push((key.into(), allowed.into()));
+            return Ok(());
+        }
+        let finite = v.is_none_or(|p| p.iter().all(|x| x.is_finite()));
+        if ok && finite {
+            return Ok(());
+        }
+        Err(SceneError::Range {
+            file: self.file.to_path_buf(),
+            key: key.into(),
+            value: match v {
+                Some([a, b]) => format!("[{a}, {b}]"),
+                None => "left out".into(),
+            },
+            allowed: allowed.into(),
+        })
+    }
     fn positive(&self, key: &str, v: f64, unit: &str) -> Result<(), SceneError> {
         self.range(key, v, v > 0.0, format!("must be > 0 {unit}"))
     }
@@ -273,59 +299,7 @@ fn rules_of(s: &Scene, c: &Checker) -> Result<(), SceneError> {
         },
         "must be 0 in input mode 1 and > 0 in modes 2 and 3 [1/s]",
     )?;
-    {
-        // With inflow (input modes 2 and 3) the insertion box (coupling::inflow::insertion_box)
-        // must lie inside the domain and hold the largest parcel in z.
-        let no_inflow = cp.input_mode == 1;
-        let building = g.building();
-        let (k, w) = building
-            .blocks
-            .iter()
-            .enumerate()
-            .find(|(_, b)| *b == building.windward_block())
-            .expect("the windward block is one of the blocks");
-        let (x_key, h_key) = if g.block.is_empty() {
-            (
-                "geometry.lower_roof_x_m".to_string(),
-                "geometry.lower_roof_height_m".to_string(),
-            )
-        } else {
-            (
-                format!("geometry.block[{k}].x0_m"),
-                format!("geometry.block[{k}].height_m"),
-            )
-        };
-        let (x0, h) = (w.x0_m, w.height_m);
-        let ([x_lo, _, _], [_, _, z_hi]) = crate::coupling::inflow::insertion_box(x0, h, g.span_m);
-        c.range(
-            &x_key,
-            x0,
-            no_inflow || x_lo >= 0.0,
-            format!(
-                "must be at least 0.25 {h_key} ({:.4} m) in input modes 2 and 3: the inflow's \
-                 insertion box lies upwind of the windward wall from x0 - 0.25 H",
-                0.25 * h
-            ),
-        )?;
-        c.range(
-            "geometry.domain_height_m",
-            g.domain_height_m,
-            no_inflow || z_hi <= g.domain_height_m,
-            format!(
-                "must be at least 1.3 {h_key} ({z_hi:.4} m) in input modes 2 and 3: the top of \
-                 the inflow's insertion box"
-            ),
-        )?;
-        c.range(
-            &h_key,
-            h,
-            no_inflow || 0.2 * h >= d_max,
-            format!(
-                "must be at least 5 times the largest parcel ({d_max} m) in input modes 2 and 3: \
-                 the inflow's insertion box is 0.2 H tall"
-            ),
-        )?;
-    }
+    inflow_box_rules(s, c, d_max)?;
     c.range(
         "settle.initial_depth_m",
         st.initial_depth_m,
@@ -370,6 +344,132 @@ fn rules_of(s: &Scene, c: &Checker) -> Result<(), SceneError> {
         "must lie in (0, the shortest snow-covered roof's length] m: every snow roof gets a profile",
     )?;
     c.positive("profile.resting_speed_m_s", pr.resting_speed_m_s, "m/s")?;
+    Ok(())
+}
+
+/// The inflow's insertion box (input modes 2 and 3) lies in the domain's free air and holds the
+/// largest parcel: the default one upwind of the windward block (coupling::inflow::insertion_box)
+/// or the one `couple.inflow_box_x_m` / `inflow_box_z_m` give.
+fn inflow_box_rules(s: &Scene, c: &Checker, d_max: f64) -> Result<(), SceneError> {
+    let (g, cp) = (&s.geometry, &s.couple);
+    let no_inflow = cp.input_mode == 1;
+    let given = [
+        ("couple.inflow_box_x_m", cp.inflow_box_x_m),
+        ("couple.inflow_box_z_m", cp.inflow_box_z_m),
+    ];
+    for (k, (key, v)) in given.iter().enumerate() {
+        let (other, w) = given[1 - k];
+        c.pair(
+            key,
+            *v,
+            v.is_none() || (!no_inflow && w.is_some()),
+            format!("is given only with couple.input_mode 2 or 3, and only with {other}"),
+        )?;
+    }
+    if let (Some(x), Some(z)) = (cp.inflow_box_x_m, cp.inflow_box_z_m) {
+        return given_box_rules(s, c, d_max, x, z);
+    }
+    let building = g.building();
+    let (k, w) = building
+        .blocks
+        .iter()
+        .enumerate()
+        .find(|(_, b)| *b == building.windward_block())
+        .expect("the windward block is one of the blocks");
+    let (x_key, h_key) = if g.block.is_empty() {
+        (
+            "geometry.lower_roof_x_m".to_string(),
+            "geometry.lower_roof_height_m".to_string(),
+        )
+    } else {
+        (
+            format!("geometry.block[{k}].x0_m"),
+            format!("geometry.block[{k}].height_m"),
+        )
+    };
+    let (x0, h) = (w.x0_m, w.height_m);
+    let ([x_lo, _, _], [_, _, z_hi]) = crate::coupling::inflow::insertion_box(x0, h, g.span_m);
+    c.range(
+        &x_key,
+        x0,
+        no_inflow || x_lo >= 0.0,
+        format!(
+            "must be at least 0.25 {h_key} ({:.4} m) in input modes 2 and 3: the inflow's \
+             insertion box lies upwind of the windward wall from x0 - 0.25 H",
+            0.25 * h
+        ),
+    )?;
+    c.range(
+        "geometry.domain_height_m",
+        g.domain_height_m,
+        no_inflow || z_hi <= g.domain_height_m,
+        format!(
+            "must be at least 1.3 {h_key} ({z_hi:.4} m) in input modes 2 and 3: the top of \
+             the inflow's insertion box"
+        ),
+    )?;
+    c.range(
+        &h_key,
+        h,
+        no_inflow || 0.2 * h >= d_max,
+        format!(
+            "must be at least 5 times the largest parcel ({d_max} m) in input modes 2 and 3: \
+             the inflow's insertion box is 0.2 H tall"
+        ),
+    )?;
+    Ok(())
+}
+
+/// A box the scene gives: ordered, inside the domain, two parcels wide along x and z, and clear of
+/// every block (grains placed inside a wall would be pushed out by the contact force at once).
+fn given_box_rules(
+    s: &Scene,
+    c: &Checker,
+    d_max: f64,
+    x: [f64; 2],
+    z: [f64; 2],
+) -> Result<(), SceneError> {
+    let g = &s.geometry;
+    let need = 2.0 * d_max;
+    c.pair(
+        "couple.inflow_box_x_m",
+        Some(x),
+        x[0] >= 0.0 && x[1] <= g.domain_length_m && x[1] - x[0] >= need,
+        format!(
+            "must be [x0, x1] with 0 <= x0, x1 <= geometry.domain_length_m ({} m) and x1 - x0 at \
+             least two of the largest parcel ({need} m)",
+            g.domain_length_m
+        ),
+    )?;
+    c.pair(
+        "couple.inflow_box_z_m",
+        Some(z),
+        z[0] >= 0.0 && z[1] <= g.domain_height_m && z[1] - z[0] >= need,
+        format!(
+            "must be [z0, z1] with 0 <= z0, z1 <= geometry.domain_height_m ({} m) and z1 - z0 at \
+             least two of the largest parcel ({need} m)",
+            g.domain_height_m
+        ),
+    )?;
+    let building = g.building();
+    for (k, b) in building.blocks.iter().enumerate() {
+        let overlaps = x[0] < b.x1_m && b.x0_m < x[1] && z[0] < b.height_m && b.base_m < z[1];
+        let block = if g.block.is_empty() {
+            ["the lower roof", "the higher roof"][k.min(1)].to_string()
+        } else {
+            format!("geometry.block[{k}]")
+        };
+        c.pair(
+            "couple.inflow_box_x_m",
+            Some(x),
+            !overlaps,
+            format!(
+                "with couple.inflow_box_z_m {z:?} must not reach into {block} (x {} to {} m, z {} \
+                 to {} m): the box lies in free air",
+                b.x0_m, b.x1_m, b.base_m, b.height_m
+            ),
+        )?;
+    }
     Ok(())
 }
 

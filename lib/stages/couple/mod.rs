@@ -23,7 +23,7 @@ use crate::cli::StageError;
 use crate::coupling::contacts::ContactFinder;
 use crate::coupling::dispersion::{DispersionModel, RandomWalk};
 use crate::coupling::guard::DragGuard;
-use crate::coupling::inflow::{insertion_box, Inflow, InflowParams, InflowState, Inserted};
+use crate::coupling::inflow::{Inflow, InflowParams, InflowState, Inserted};
 use crate::coupling::{Coupler, CouplingConfig, FluidProps, ParticleState};
 use crate::dem::World;
 use crate::diagnostics::cost;

@@ -38,12 +38,8 @@ impl CoupledRun {
 
     pub(super) fn inflow_params(ls: &LoadedScene) -> InflowParams {
         let s = &ls.scene;
-        // Upwind of the first block the wind meets, at its height.
-        let building = s.geometry.building();
-        let w = building.windward_block();
-        let (x0, h) = (w.x0_m, w.height_m);
         let d = dem_setup::diameters(s);
-        let (box_min, box_max) = insertion_box(x0, h, s.geometry.span_m);
+        let (box_min, box_max) = s.inflow_box();
         InflowParams {
             // Parcels of l d, each for l^3 grains (dem::coarse_grain).
             rate_per_s: dem_setup::coarse_grain(s).parcels_for(s.couple.inflow_rate_per_s),

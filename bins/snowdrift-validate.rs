@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand};
 use snowdrift::cli::{finish, StageError};
 use snowdrift::scene::Scene;
 use snowdrift::stages::validate::{
-    failure_message, is_stable, next_step, run, Next, ValidateOptions,
+    criteria_for, failure_message, is_stable, next_step, run, Next, ValidateOptions,
 };
 use snowdrift::validation::{ladder, Criteria};
 use std::path::PathBuf;
@@ -138,7 +138,7 @@ fn main() -> ExitCode {
             criteria,
             profile,
         } => Scene::load(&scene).map_err(StageError::from).and_then(|s| {
-            let c = Criteria::load(&criteria)?;
+            let c = criteria_for(&s.scene, &criteria)?;
             match next_step(&s.scene, &c, &profile)? {
                 Next::RunUntil(t) => println!("{t}"),
                 Next::Done(why) => {
@@ -151,7 +151,7 @@ fn main() -> ExitCode {
         What::Estimate { scene, criteria } => {
             Scene::load(&scene).map_err(StageError::from).and_then(|s| {
                 let until = match criteria.filter(|c| c.exists()) {
-                    Some(c) => Criteria::load(&c)?.stable_state.cap_time_s,
+                    Some(c) => criteria_for(&s.scene, &c)?.stable_state.cap_time_s,
                     None => s.scene.couple.end_time_s,
                 };
                 let m = snowdrift::stages::estimate::CostModel::builtin();

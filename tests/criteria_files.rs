@@ -4,7 +4,7 @@
 
 use snowdrift::profile::recirculation::{Recirculation, Zone};
 use snowdrift::validation::criteria::{Criteria, Judgement};
-use snowdrift::validation::judge::{judge, BalanceRow, Evidence, Status};
+use snowdrift::validation::judge::{judge, BalanceRow, Evidence, RoofProfile, Status};
 use std::path::{Path, PathBuf};
 
 fn criteria_files() -> Vec<PathBuf> {
@@ -80,6 +80,27 @@ fn drift(c: &Criteria) -> Evidence {
         max_momentum_imbalance: 1e-3,
         flow_with_snow: Some(rec(-0.05)),
         flow_without_snow: Some(rec(-0.09)),
+        further_roofs: c.further_roofs.iter().map(further_drift).collect(),
+    }
+}
+
+/// A further roof's drift for its criterion: rising from the windward edge to the middle of
+/// the peak window, then level to the window's end.
+fn further_drift(f: &snowdrift::validation::criteria::FurtherRoof) -> RoofProfile {
+    let [a, b] = f.peak_window_x_over_h;
+    let mid = 0.5 * (a + b);
+    let x: Vec<f64> = (0..)
+        .map(|j| 0.05 + 0.1 * j as f64)
+        .take_while(|x| *x < b)
+        .collect();
+    let s = x
+        .iter()
+        .map(|&x| 0.5 + 0.6 * x.min(mid) / mid - 0.01 * (x - mid).max(0.0))
+        .collect();
+    RoofProfile {
+        roof: f.roof,
+        x_over_h: x,
+        s_over_sd: s,
     }
 }
 
@@ -143,6 +164,27 @@ fn every_criteria_file_passes_a_paper_like_drift_and_fails_a_broken_one() {
                 "{name}: {id}'s defect broke (0)"
             );
         }
+        for f in &c.further_roofs {
+            let mut flat = good.clone();
+            for p in flat.further_roofs.iter_mut().filter(|p| p.roof == f.roof) {
+                p.s_over_sd = (0..p.x_over_h.len())
+                    .map(|j| 1.0 - 0.02 * j as f64)
+                    .collect();
+            }
+            let id = format!("1.{}", f.roof);
+            let want = match f.judgement {
+                Judgement::Required => Status::Fail,
+                Judgement::Report => Status::Info,
+            };
+            assert_eq!(status(&c, &flat, &id), want, "{name}: criterion {id}");
+            let mut missing = good.clone();
+            missing.further_roofs.retain(|p| p.roof != f.roof);
+            assert_eq!(
+                status(&c, &missing, &id),
+                want,
+                "{name}: {id} without its profile"
+            );
+        }
         println!("{name}: fails on its own defect: {failed:?}");
         // The quick scene (0.02 s, for CI) only reports the drift; every paper case judges it.
         if !name.starts_with("quick") {
@@ -170,6 +212,8 @@ fn every_paper_scene_validates_and_matches_its_table_row() {
             .to_string_lossy()
             .to_string();
         let c = Criteria::load(&f).unwrap();
+        c.check_roofs(&f, s.geometry.snow_surfaces().len())
+            .unwrap_or_else(|e| panic!("{e}"));
         // (h0 [m], v_b [m/s], input mode, n_t per 0.011 m slab [1/s], n_C) of Tables 3 and 4.
         let row = match name.trim_end_matches(".toml").trim_end_matches("-cg2") {
             "zhao2016-case2" => (0.05, 15.0, 2, 10_000.0, Some(75_658)),

@@ -10,7 +10,7 @@ use crate::cli::StageError;
 use crate::profile::recirculation::Recirculation;
 use crate::scene::Scene;
 use crate::validation::criteria::Criteria;
-use crate::validation::judge::{judge, BalanceRow, Evidence, Verdict};
+use crate::validation::judge::{judge, BalanceRow, Evidence, RoofProfile, Verdict};
 use crate::validation::ladder;
 use crate::validation::report::{failures, render, RunFacts};
 use serde::Deserialize;
@@ -132,7 +132,33 @@ pub fn gather(
         grains_per_particle,
         flow_without_snow: fl.as_ref().map(|f| f.0.clone()),
         flow_with_snow: fl.map(|f| f.1),
+        further_roofs: further_roofs(profile)?,
     })
+}
+
+/// The final profile of every further snow roof the profile stage wrote (roof-1/, roof-2/, ...).
+fn further_roofs(profile: &Path) -> Result<Vec<RoofProfile>, StageError> {
+    let mut out = Vec::new();
+    for roof in 1.. {
+        let p = profile.join(format!("roof-{roof}/profile.csv"));
+        if !p.exists() {
+            break;
+        }
+        let c = csv_columns(&p, &["x_over_h", "s_over_sd"])?;
+        out.push(RoofProfile {
+            roof,
+            x_over_h: c[0].clone(),
+            s_over_sd: c[1].clone(),
+        });
+    }
+    Ok(out)
+}
+
+/// The criteria file for `scene`: parsed, checked, and naming only roofs the scene has.
+pub fn criteria_for(scene: &Scene, path: &Path) -> Result<Criteria, StageError> {
+    let c = Criteria::load(path)?;
+    c.check_roofs(path, scene.geometry.snow_surfaces().len())?;
+    Ok(c)
 }
 
 /// Whether the run's last snapshots are stable by the criteria (for the run-on loop).
@@ -226,7 +252,7 @@ fn roofs_table(csv: &str) -> String {
 /// the exit code), Err only for missing or unreadable inputs.
 pub fn run(o: &ValidateOptions) -> Result<Vec<Verdict>, StageError> {
     let scene = Scene::load(&o.scene)?;
-    let criteria = Criteria::load(&o.criteria)?;
+    let criteria = criteria_for(&scene.scene, &o.criteria)?;
     let span = scene.scene.geometry.span_m;
     let cg = super::dem_setup::coarse_grain(&scene.scene).grains_per_parcel()
         * criteria.particles_on_roof.span_m.unwrap_or(span)

@@ -30,6 +30,26 @@ pub struct Criteria {
     pub stable_state: StableCriterion,
     pub particles_on_roof: ParticlesOnRoof,
     pub flow: FlowCriterion,
+    /// (1.k) The drift on a further snow-covered roof, `[[further_roof]]` (a building of
+    /// blocks): none by default.
+    #[serde(
+        default,
+        rename = "further_roof",
+        skip_serializing_if = "Vec::is_empty"
+    )]
+    pub further_roofs: Vec<FurtherRoof>,
+}
+
+/// (1.k) On snow-covered roof `roof` (its index in the profile's roofs.csv, 1 the first after
+/// the drift roof) s/S_d rises from the roof's windward edge and peaks in a window, x/H counted
+/// from that edge with the scene's H, as in roofs.csv and profile/roof-<k>/.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FurtherRoof {
+    pub roof: usize,
+    pub judgement: Judgement,
+    pub to_x_over_h: f64,
+    pub peak_window_x_over_h: [f64; 2],
 }
 
 /// (1) s/S_d rises from the windward edge to about x/H = `to_x_over_h` (Sect. 4.4, Fig. 9).
@@ -109,7 +129,38 @@ fn range(file: &Path, key: &str, value: f64, allowed: &str) -> SceneError {
     }
 }
 
+fn window(file: &Path, key: &str, [a, b]: [f64; 2]) -> Result<(), SceneError> {
+    if a.is_finite() && b.is_finite() && a < b {
+        return Ok(());
+    }
+    Err(SceneError::Range {
+        file: file.to_path_buf(),
+        key: key.into(),
+        value: format!("[{a}, {b}]"),
+        allowed: "two finite x/H values, the first below the second".into(),
+    })
+}
+
 impl Criteria {
+    /// The criteria judge roofs the scene has: every `[[further_roof]]` names one of its
+    /// snow-covered roofs after the drift roof (`n_snow_roofs` of them in all).
+    pub fn check_roofs(&self, file: &Path, n_snow_roofs: usize) -> Result<(), SceneError> {
+        for (i, f) in self.further_roofs.iter().enumerate() {
+            if f.roof >= n_snow_roofs {
+                return Err(range(
+                    file,
+                    &format!("further_roof[{i}].roof"),
+                    f.roof as f64,
+                    &format!(
+                        "must name a roof of the scene: it has {n_snow_roofs} snow-covered \
+                         roof(s), numbered from 0 (the drift roof) as in profile/roofs.csv"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     pub fn load(path: &Path) -> Result<Criteria, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
             file: path.to_path_buf(),
@@ -137,14 +188,34 @@ impl Criteria {
         };
         let r = &self.drift_rise;
         positive("drift_rise.to_x_over_h", r.to_x_over_h)?;
-        let [a, b] = r.peak_window_x_over_h;
-        if !(a.is_finite() && b.is_finite() && a < b) {
-            return Err(SceneError::Range {
-                file: file.to_path_buf(),
-                key: "drift_rise.peak_window_x_over_h".into(),
-                value: format!("[{a}, {b}]"),
-                allowed: "two finite x/H values, the first below the second".into(),
-            });
+        window(
+            file,
+            "drift_rise.peak_window_x_over_h",
+            r.peak_window_x_over_h,
+        )?;
+        for (i, f) in self.further_roofs.iter().enumerate() {
+            if f.roof == 0 {
+                return Err(range(
+                    file,
+                    &format!("further_roof[{i}].roof"),
+                    0.0,
+                    "must be >= 1: roof 0 is the drift roof, which [drift_rise] judges",
+                ));
+            }
+            if self.further_roofs[..i].iter().any(|g| g.roof == f.roof) {
+                return Err(range(
+                    file,
+                    &format!("further_roof[{i}].roof"),
+                    f.roof as f64,
+                    "must name each roof once",
+                ));
+            }
+            positive(&format!("further_roof[{i}].to_x_over_h"), f.to_x_over_h)?;
+            window(
+                file,
+                &format!("further_roof[{i}].peak_window_x_over_h"),
+                f.peak_window_x_over_h,
+            )?;
         }
         positive("end_pit.min_depth_over_sd", self.end_pit.min_depth_over_sd)?;
         let s = &self.stable_state;

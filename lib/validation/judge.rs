@@ -1,7 +1,7 @@
 //! The criteria applied to a finished run: each gives a verdict with the measured figures beside
 //! the expected ones, so the report reads as a table.
 
-use super::criteria::{Criteria, Judgement};
+use super::criteria::{Criteria, FurtherRoof, Judgement};
 use crate::profile::recirculation::{Recirculation, Zone};
 use crate::profile::{detect_stable, StableMeasure};
 use serde::Serialize;
@@ -28,6 +28,16 @@ pub struct Evidence {
     /// Reversed flow on the probe line, with and without snow (None: no fluid maps).
     pub flow_with_snow: Option<Recirculation>,
     pub flow_without_snow: Option<Recirculation>,
+    /// The final profile of each further snow-covered roof (profile/roof-<k>/).
+    pub further_roofs: Vec<RoofProfile>,
+}
+
+/// One further roof's final depth profile: x/H from its own windward edge and s/S_d.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoofProfile {
+    pub roof: usize,
+    pub x_over_h: Vec<f64>,
+    pub s_over_sd: Vec<f64>,
 }
 
 /// Particle counts of one diagnostics row.
@@ -60,8 +70,8 @@ impl Status {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Verdict {
-    pub id: &'static str,
-    pub title: &'static str,
+    pub id: String,
+    pub title: String,
     pub status: Status,
     pub measured: String,
     pub expected: String,
@@ -116,6 +126,7 @@ fn strength(z: &Option<Zone>) -> f64 {
 pub fn judge(c: &Criteria, e: &Evidence) -> Vec<Verdict> {
     let mut out = vec![integrity(e)];
     out.push(drift_rise(c, e));
+    out.extend(c.further_roofs.iter().map(|f| further_roof(f, e)));
     out.push(end_pit(c, e));
     out.push(stable(c, e));
     out.push(particles(c, e));
@@ -156,8 +167,8 @@ fn integrity(e: &Evidence) -> Verdict {
         }
     };
     Verdict {
-        id: "0",
-        title: "bookkeeping: particle count and exchanged momentum balance",
+        id: "0".into(),
+        title: "bookkeeping: particle count and exchanged momentum balance".into(),
         status: if ok { Status::Pass } else { Status::Fail },
         measured,
         expected: format!(
@@ -168,33 +179,74 @@ fn integrity(e: &Evidence) -> Verdict {
 
 fn drift_rise(c: &Criteria, e: &Evidence) -> Verdict {
     let r = &c.drift_rise;
-    let (x, y): (Vec<f64>, Vec<f64>) = e
-        .x_over_h
+    let (ok, measured, expected) = rise(
+        &e.x_over_h,
+        &e.s_over_sd,
+        r.to_x_over_h,
+        r.peak_window_x_over_h,
+    );
+    Verdict {
+        id: "1".into(),
+        title: "s/S_d rises from the windward edge toward the leeward end".into(),
+        status: status(ok, r.judgement),
+        measured,
+        expected,
+    }
+}
+
+fn further_roof(f: &FurtherRoof, e: &Evidence) -> Verdict {
+    let (ok, measured, expected) = match e.further_roofs.iter().find(|p| p.roof == f.roof) {
+        Some(p) => rise(
+            &p.x_over_h,
+            &p.s_over_sd,
+            f.to_x_over_h,
+            f.peak_window_x_over_h,
+        ),
+        None => (
+            false,
+            format!(
+                "no profile of roof {} (profile/roof-{}/profile.csv)",
+                f.roof, f.roof
+            ),
+            String::new(),
+        ),
+    };
+    Verdict {
+        id: format!("1.{}", f.roof),
+        title: format!(
+            "roof {}: s/S_d rises from its windward edge toward its leeward end",
+            f.roof
+        ),
+        status: status(ok, f.judgement),
+        measured,
+        expected,
+    }
+}
+
+/// Whether s/S_d rises over x/H 0..`to` (least-squares slope > 0) and peaks in `window`, with
+/// the measured and the expected text.
+fn rise(x_over_h: &[f64], s_over_sd: &[f64], to: f64, window: [f64; 2]) -> (bool, String, String) {
+    let (x, y): (Vec<f64>, Vec<f64>) = x_over_h
         .iter()
-        .zip(&e.s_over_sd)
-        .filter(|(x, _)| **x <= r.to_x_over_h)
+        .zip(s_over_sd)
+        .filter(|(x, _)| **x <= to)
         .map(|(a, b)| (*a, *b))
         .unzip();
     let k = slope(&x, &y);
     let (mut ip, mut peak) = (0, f64::NEG_INFINITY);
-    for (j, &v) in e.s_over_sd.iter().enumerate() {
+    for (j, &v) in s_over_sd.iter().enumerate() {
         if v > peak {
             (ip, peak) = (j, v);
         }
     }
-    let x_peak = e.x_over_h.get(ip).copied().unwrap_or(f64::NAN);
-    let [a, b] = r.peak_window_x_over_h;
+    let x_peak = x_over_h.get(ip).copied().unwrap_or(f64::NAN);
+    let [a, b] = window;
     let ok = x.len() >= 2 && k > 0.0 && x_peak >= a && x_peak <= b;
-    Verdict {
-        id: "1",
-        title: "s/S_d rises from the windward edge toward the leeward end",
-        status: status(ok, r.judgement),
-        measured: format!(
-            "slope of s/S_d over x/H 0-{:.2}: {k:+.3} per H; peak s/S_d {peak:.3} at x/H {x_peak:.2}",
-            r.to_x_over_h
-        ),
-        expected: format!("slope > 0; peak in x/H {a:.2}-{b:.2}"),
-    }
+    (
+        ok,
+        format!("slope of s/S_d over x/H 0-{to:.2}: {k:+.3} per H; peak s/S_d {peak:.3} at x/H {x_peak:.2}"),
+        format!("slope > 0; peak in x/H {a:.2}-{b:.2}"),
+    )
 }
 
 fn end_pit(c: &Criteria, e: &Evidence) -> Verdict {
@@ -217,8 +269,8 @@ fn end_pit(c: &Criteria, e: &Evidence) -> Verdict {
         (false, format!("only {n} bins"))
     };
     Verdict {
-        id: "2",
-        title: "an eroded pit at the leeward end of the drift roof",
+        id: "2".into(),
+        title: "an eroded pit at the leeward end of the drift roof".into(),
         status: status(ok, c.end_pit.judgement),
         measured,
         expected: format!(
@@ -263,8 +315,8 @@ fn stable(c: &Criteria, e: &Evidence) -> Verdict {
         StableMeasure::Snapshot => "snapshots".into(),
     };
     Verdict {
-        id: "3",
-        title: "a stable state is reached",
+        id: "3".into(),
+        title: "a stable state is reached".into(),
         status: status(ok, s.judgement),
         measured,
         expected: format!(
@@ -310,8 +362,8 @@ fn particles(c: &Criteria, e: &Evidence) -> Verdict {
         status(ok, p.judgement)
     };
     Verdict {
-        id: "4",
-        title: "particles left on the drift roof",
+        id: "4".into(),
+        title: "particles left on the drift roof".into(),
         status: st,
         measured,
         expected,
@@ -323,8 +375,8 @@ fn flow(c: &Criteria, e: &Evidence) -> Verdict {
         (Some(w), Some(wo)) => (w, wo),
         _ => {
             return Verdict {
-                id: "5",
-                title: "step vortex no stronger with snow than without",
+                id: "5".into(),
+                title: "step vortex no stronger with snow than without".into(),
                 status: status(false, c.flow.judgement),
                 measured: "no u fields with and without snow to compare".into(),
                 expected: "fluid maps from the run and flow0.h5".into(),
@@ -334,8 +386,8 @@ fn flow(c: &Criteria, e: &Evidence) -> Verdict {
     let (sw, so) = (strength(&w.step_vortex), strength(&wo.step_vortex));
     let ok = sw <= so + c.flow.strength_tolerance;
     Verdict {
-        id: "5",
-        title: "step vortex no stronger with snow than without",
+        id: "5".into(),
+        title: "step vortex no stronger with snow than without".into(),
         status: status(ok, c.flow.judgement),
         measured: format!(
             "without snow: bubble {}, step vortex {}{}; with snow: bubble {}, step vortex {}{}",
@@ -424,7 +476,104 @@ mod tests {
             grains_per_particle: 1.0,
             flow_with_snow: Some(rec(Some(zone(0.1, 0.5, -0.1)), Some(zone(2.6, 3.0, -0.05)))),
             flow_without_snow: Some(rec(Some(zone(0.1, 0.8, -0.2)), Some(zone(2.4, 3.0, -0.09)))),
+            further_roofs: Vec::new(),
         }
+    }
+
+    /// A further roof (1.k) passes with a drift rising to its step, fails when the drift falls,
+    /// peaks outside the window or has no profile; roof 0 and a repeated roof are refused in
+    /// the file, a roof the scene lacks by `check_roofs`.
+    #[test]
+    fn a_further_roof_is_judged_on_its_own_profile() {
+        let mut c = case1();
+        let text = |w: &str| {
+            format!("[[further_roof]]\nroof = 1\njudgement = \"required\"\nto_x_over_h = 1.0\npeak_window_x_over_h = {w}\n")
+        };
+        c.further_roofs = Criteria::parse(
+            &format!(
+                "{}\n{}",
+                include_str!("../../pipelines/tsuchiya2002.criteria.toml"),
+                text("[1.5, 2.0]")
+            ),
+            std::path::Path::new("c.toml"),
+        )
+        .unwrap()
+        .further_roofs;
+        let x: Vec<f64> = (0..20).map(|j| 0.05 + 0.1 * j as f64).collect();
+        let rising: Vec<f64> = x.iter().map(|x| 0.4 + x).collect();
+        let mut e = drift();
+        let v_of =
+            |c: &Criteria, e: &Evidence| judge(c, e).into_iter().find(|v| v.id == "1.1").unwrap();
+        let v = |e: &Evidence| v_of(&c, e);
+        assert_eq!(v(&e).status, Status::Fail, "no profile: {}", v(&e).measured);
+        e.further_roofs = vec![RoofProfile {
+            roof: 1,
+            x_over_h: x.clone(),
+            s_over_sd: rising.clone(),
+        }];
+        assert_eq!(v(&e).status, Status::Pass, "{}", v(&e).measured);
+        assert!(v(&e).measured.contains("at x/H 1.95"), "{}", v(&e).measured);
+        e.further_roofs[0].s_over_sd = rising.iter().rev().cloned().collect();
+        assert_eq!(v(&e).status, Status::Fail, "falling: {}", v(&e).measured);
+        let mut early = rising.clone();
+        early[12] = 9.0;
+        e.further_roofs[0].s_over_sd = early;
+        assert_eq!(
+            v(&e).status,
+            Status::Fail,
+            "peak at 1.25: {}",
+            v(&e).measured
+        );
+        c.further_roofs[0].judgement = Judgement::Report;
+        assert_eq!(v_of(&c, &e).status, Status::Info);
+        let base = include_str!("../../pipelines/tsuchiya2002.criteria.toml");
+        let e0 = Criteria::parse(
+            &format!(
+                "{base}\n{}",
+                text("[1.5, 2.0]").replace("roof = 1", "roof = 0")
+            ),
+            std::path::Path::new("c.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e0.contains("further_roof[0].roof") && e0.contains("drift roof"),
+            "{e0}"
+        );
+        let twice = format!("{base}\n{}{}", text("[1.5, 2.0]"), text("[1.0, 2.0]"));
+        let e2 = Criteria::parse(&twice, std::path::Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e2.contains("further_roof[1].roof") && e2.contains("once"),
+            "{e2}"
+        );
+        let bad = Criteria::parse(
+            &format!("{base}\n{}", text("[2.0, 1.5]")),
+            std::path::Path::new("c.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            bad.contains("further_roof[0].peak_window_x_over_h") && bad.contains("[2, 1.5]"),
+            "{bad}"
+        );
+        let ok = Criteria::parse(
+            &format!("{base}\n{}", text("[1.5, 2.0]")),
+            std::path::Path::new("c.toml"),
+        )
+        .unwrap();
+        assert!(ok.check_roofs(std::path::Path::new("c.toml"), 2).is_ok());
+        let lacks = ok
+            .check_roofs(std::path::Path::new("c.toml"), 1)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            lacks.contains("c.toml")
+                && lacks.contains("further_roof[0].roof")
+                && lacks.contains("1 snow-covered"),
+            "{lacks}"
+        );
     }
 
     #[test]

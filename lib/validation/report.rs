@@ -82,7 +82,11 @@ pub fn render(
             format!(
                 "FAIL ({} of the required criteria: {})",
                 failed.len(),
-                failed.iter().map(|v| v.id).collect::<Vec<_>>().join(", ")
+                failed
+                    .iter()
+                    .map(|v| v.id.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )
         }
     );
@@ -93,7 +97,7 @@ pub fn render(
             s,
             "| {} | {} | **{}** | {} | {} |",
             v.id,
-            escape(v.title),
+            escape(&v.title),
             v.status.label(),
             escape(&v.measured),
             escape(&v.expected)

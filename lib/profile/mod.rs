@@ -12,6 +12,7 @@ pub mod load;
 pub mod metrics;
 pub mod output;
 pub mod pipeline;
+pub mod reach;
 pub mod recirculation;
 pub mod resting;
 pub mod sphere;

@@ -50,6 +50,9 @@ pub struct FurtherRoof {
     pub judgement: Judgement,
     pub to_x_over_h: f64,
     pub peak_window_x_over_h: [f64; 2],
+    /// As `drift_rise.reach_window_x_over_h`, on this roof.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach_window_x_over_h: Option<[f64; 2]>,
 }
 
 /// (1) s/S_d rises from the windward edge to about x/H = `to_x_over_h` (Sect. 4.4, Fig. 9).
@@ -61,6 +64,11 @@ pub struct DriftRise {
     pub to_x_over_h: f64,
     /// The profile's maximum must lie in this x/H window.
     pub peak_window_x_over_h: [f64; 2],
+    /// Where the drift may begin: the x/H upwind of the peak where s/S_d last falls to 1
+    /// (`profile::reach`) must lie in this window, e.g. inside a design code's drift (None: not
+    /// judged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach_window_x_over_h: Option<[f64; 2]>,
 }
 
 /// (2) An eroded pit at the end of the lower roof (Sect. 4.3, Fig. 10): the mean depth over the
@@ -193,6 +201,9 @@ impl Criteria {
             "drift_rise.peak_window_x_over_h",
             r.peak_window_x_over_h,
         )?;
+        if let Some(w) = r.reach_window_x_over_h {
+            window(file, "drift_rise.reach_window_x_over_h", w)?;
+        }
         for (i, f) in self.further_roofs.iter().enumerate() {
             if f.roof == 0 {
                 return Err(range(
@@ -216,6 +227,9 @@ impl Criteria {
                 &format!("further_roof[{i}].peak_window_x_over_h"),
                 f.peak_window_x_over_h,
             )?;
+            if let Some(w) = f.reach_window_x_over_h {
+                window(file, &format!("further_roof[{i}].reach_window_x_over_h"), w)?;
+            }
         }
         positive("end_pit.min_depth_over_sd", self.end_pit.min_depth_over_sd)?;
         let s = &self.stable_state;

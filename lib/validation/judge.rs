@@ -2,6 +2,7 @@
 //! the expected ones, so the report reads as a table.
 
 use super::criteria::{Criteria, FurtherRoof, Judgement};
+use crate::profile::reach::drift_from_x_over_h;
 use crate::profile::recirculation::{Recirculation, Zone};
 use crate::profile::{detect_stable, StableMeasure};
 use serde::Serialize;
@@ -184,6 +185,7 @@ fn drift_rise(c: &Criteria, e: &Evidence) -> Verdict {
         &e.s_over_sd,
         r.to_x_over_h,
         r.peak_window_x_over_h,
+        r.reach_window_x_over_h,
     );
     Verdict {
         id: "1".into(),
@@ -201,6 +203,7 @@ fn further_roof(f: &FurtherRoof, e: &Evidence) -> Verdict {
             &p.s_over_sd,
             f.to_x_over_h,
             f.peak_window_x_over_h,
+            f.reach_window_x_over_h,
         ),
         None => (
             false,
@@ -223,9 +226,15 @@ fn further_roof(f: &FurtherRoof, e: &Evidence) -> Verdict {
     }
 }
 
-/// Whether s/S_d rises over x/H 0..`to` (least-squares slope > 0) and peaks in `window`, with
-/// the measured and the expected text.
-fn rise(x_over_h: &[f64], s_over_sd: &[f64], to: f64, window: [f64; 2]) -> (bool, String, String) {
+/// Whether s/S_d rises over x/H 0..`to` (least-squares slope > 0), peaks in `window` and, when
+/// `reach` is given, begins (`profile::reach`) within it; with the measured and expected text.
+fn rise(
+    x_over_h: &[f64],
+    s_over_sd: &[f64],
+    to: f64,
+    window: [f64; 2],
+    reach: Option<[f64; 2]>,
+) -> (bool, String, String) {
     let (x, y): (Vec<f64>, Vec<f64>) = x_over_h
         .iter()
         .zip(s_over_sd)
@@ -241,12 +250,19 @@ fn rise(x_over_h: &[f64], s_over_sd: &[f64], to: f64, window: [f64; 2]) -> (bool
     }
     let x_peak = x_over_h.get(ip).copied().unwrap_or(f64::NAN);
     let [a, b] = window;
-    let ok = x.len() >= 2 && k > 0.0 && x_peak >= a && x_peak <= b;
-    (
-        ok,
-        format!("slope of s/S_d over x/H 0-{to:.2}: {k:+.3} per H; peak s/S_d {peak:.3} at x/H {x_peak:.2}"),
-        format!("slope > 0; peak in x/H {a:.2}-{b:.2}"),
-    )
+    let mut ok = x.len() >= 2 && k > 0.0 && x_peak >= a && x_peak <= b;
+    let mut measured = format!(
+        "slope of s/S_d over x/H 0-{to:.2}: {k:+.3} per H; peak s/S_d {peak:.3} at x/H {x_peak:.2}"
+    );
+    let mut expected = format!("slope > 0; peak in x/H {a:.2}-{b:.2}");
+    if let Some([c, d]) = reach {
+        let from = drift_from_x_over_h(x_over_h, s_over_sd);
+        // NaN (no bin deeper than S_d: no drift) fails the comparison.
+        ok &= from >= c && from <= d;
+        measured += &format!("; drift (s/S_d > 1) from x/H {from:.2}");
+        expected += &format!("; drift from x/H {c:.2}-{d:.2}");
+    }
+    (ok, measured, expected)
 }
 
 fn end_pit(c: &Criteria, e: &Evidence) -> Verdict {
@@ -517,6 +533,7 @@ mod tests {
         assert_eq!(v(&e).status, Status::Fail, "falling: {}", v(&e).measured);
         let mut early = rising.clone();
         early[12] = 9.0;
+        let early_copy = early.clone();
         e.further_roofs[0].s_over_sd = early;
         assert_eq!(
             v(&e).status,
@@ -524,6 +541,38 @@ mod tests {
             "peak at 1.25: {}",
             v(&e).measured
         );
+        // 0.4 + x/H reaches S_d at x/H 0.6: inside a reach window there, outside one upwind.
+        c.further_roofs[0].reach_window_x_over_h = Some([0.5, 0.7]);
+        e.further_roofs[0].s_over_sd = rising.clone();
+        assert_eq!(
+            v_of(&c, &e).status,
+            Status::Pass,
+            "{}",
+            v_of(&c, &e).measured
+        );
+        assert!(
+            v_of(&c, &e).measured.contains("from x/H 0.60"),
+            "{}",
+            v_of(&c, &e).measured
+        );
+        c.further_roofs[0].reach_window_x_over_h = Some([1.0, 1.6]);
+        assert_eq!(
+            v_of(&c, &e).status,
+            Status::Fail,
+            "{}",
+            v_of(&c, &e).measured
+        );
+        // Nothing deeper than S_d: no drift to begin anywhere.
+        e.further_roofs[0].s_over_sd = rising.iter().map(|s| 0.3 * s).collect();
+        c.further_roofs[0].reach_window_x_over_h = Some([0.0, 2.0]);
+        assert_eq!(
+            v_of(&c, &e).status,
+            Status::Fail,
+            "{}",
+            v_of(&c, &e).measured
+        );
+        e.further_roofs[0].s_over_sd = early_copy;
+        c.further_roofs[0].reach_window_x_over_h = None;
         c.further_roofs[0].judgement = Judgement::Report;
         assert_eq!(v_of(&c, &e).status, Status::Info);
         let base = include_str!("../../pipelines/tsuchiya2002.criteria.toml");

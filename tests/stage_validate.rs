@@ -251,3 +251,50 @@ fn the_run_on_loop_goes_to_the_end_time_then_on_until_stable_or_the_cap() {
     std::fs::write(&m, v.to_string()).unwrap();
     assert_eq!(next(&d), "done");
 }
+
+/// Issue 23: a criteria file judging a further roof the scene does not have is refused before
+/// any run (the chain's first step, `estimate`), and by `next` and `report`, exit 2 naming the
+/// criteria file, the key and the value; the three-level roof's own file is accepted.
+#[test]
+fn a_further_roof_the_scene_lacks_is_refused_before_the_run() {
+    let d = tmpdir("further-roof");
+    let crit = d.join("case1-with-roof1.criteria.toml");
+    let text = std::fs::read_to_string(root().join("pipelines/tsuchiya2002.criteria.toml")).unwrap()
+        + "\n[[further_roof]]\nroof = 1\njudgement = \"required\"\nto_x_over_h = 1.0\npeak_window_x_over_h = [1.0, 2.0]\n";
+    std::fs::write(&crit, text).unwrap();
+    let scene = root().join("pipelines/tsuchiya2002.toml");
+    let run = |args: &[&str]| Command::new(bin()).args(args).output().unwrap();
+    let (s, c) = (scene.to_str().unwrap(), crit.to_str().unwrap());
+    let profile = d.join("profile");
+    let p = profile.to_str().unwrap();
+    for args in [
+        vec!["estimate", "--scene", s, "--criteria", c],
+        vec!["next", "--scene", s, "--criteria", c, "--profile", p],
+    ] {
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{}: {err}", args[0]);
+        assert!(
+            err.contains("case1-with-roof1.criteria.toml")
+                && err.contains("further_roof[0].roof")
+                && err.contains("1 snow-covered roof"),
+            "{}: {err}",
+            args[0]
+        );
+    }
+    let three = root().join("pipelines/three-level-roof-cg2.toml");
+    let three_c = root().join("pipelines/three-level-roof-cg2.criteria.toml");
+    let o = run(&[
+        "estimate",
+        "--scene",
+        three.to_str().unwrap(),
+        "--criteria",
+        three_c.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

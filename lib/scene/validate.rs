@@ -431,26 +431,30 @@ fn given_box_rules(
 ) -> Result<(), SceneError> {
     let g = &s.geometry;
     let need = 2.0 * d_max;
-    c.pair(
-        "couple.inflow_box_x_m",
-        Some(x),
-        x[0] >= 0.0 && x[1] <= g.domain_length_m && x[1] - x[0] >= need,
-        format!(
-            "must be [x0, x1] with 0 <= x0, x1 <= geometry.domain_length_m ({} m) and x1 - x0 at \
-             least two of the largest parcel ({need} m)",
-            g.domain_length_m
+    for (key, [lo, hi], (c0, c1), (limit_key, limit)) in [
+        (
+            "couple.inflow_box_x_m",
+            x,
+            ("x0", "x1"),
+            ("domain_length_m", g.domain_length_m),
         ),
-    )?;
-    c.pair(
-        "couple.inflow_box_z_m",
-        Some(z),
-        z[0] >= 0.0 && z[1] <= g.domain_height_m && z[1] - z[0] >= need,
-        format!(
-            "must be [z0, z1] with 0 <= z0, z1 <= geometry.domain_height_m ({} m) and z1 - z0 at \
-             least two of the largest parcel ({need} m)",
-            g.domain_height_m
+        (
+            "couple.inflow_box_z_m",
+            z,
+            ("z0", "z1"),
+            ("domain_height_m", g.domain_height_m),
         ),
-    )?;
+    ] {
+        c.pair(
+            key,
+            Some([lo, hi]),
+            lo >= 0.0 && hi <= limit && hi - lo >= need,
+            format!(
+                "must be [{c0}, {c1}] with 0 <= {c0}, {c1} <= geometry.{limit_key} ({limit} m) and \
+                 {c1} - {c0} at least two of the largest parcel ({need} m)"
+            ),
+        )?;
+    }
     let building = g.building();
     for (k, b) in building.blocks.iter().enumerate() {
         let overlaps = x[0] < b.x1_m && b.x0_m < x[1] && z[0] < b.height_m && b.base_m < z[1];

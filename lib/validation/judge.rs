@@ -496,125 +496,94 @@ mod tests {
         }
     }
 
-    /// A further roof (1.k) passes with a drift rising to its step, fails when the drift falls,
-    /// peaks outside the window or has no profile; roof 0 and a repeated roof are refused in
-    /// the file, a roof the scene lacks by `check_roofs`.
+    const CASE1_FILE: &str = include_str!("../../pipelines/tsuchiya2002.criteria.toml");
+
+    /// Case 1's criteria plus one `[[further_roof]]` per (roof, peak window) given.
+    fn with_roofs(roofs: &[(usize, &str)]) -> Result<Criteria, crate::scene::SceneError> {
+        let extra: String = roofs
+            .iter()
+            .map(|(k, w)| {
+                format!(
+                    "[[further_roof]]\nroof = {k}\njudgement = \"required\"\nto_x_over_h = 1.0\n\
+                     peak_window_x_over_h = {w}\n"
+                )
+            })
+            .collect();
+        Criteria::parse(&format!("{CASE1_FILE}\n{extra}"), Path::new("c.toml"))
+    }
+
+    /// A further roof (1.k) passes with a drift rising to its step; fails when the drift falls,
+    /// peaks outside the window, begins outside a reach window, is not there (nothing deeper
+    /// than S_d) or has no profile; is only shown when reported.
     #[test]
     fn a_further_roof_is_judged_on_its_own_profile() {
-        let mut c = case1();
-        let text = |w: &str| {
-            format!("[[further_roof]]\nroof = 1\njudgement = \"required\"\nto_x_over_h = 1.0\npeak_window_x_over_h = {w}\n")
-        };
-        c.further_roofs = Criteria::parse(
-            &format!(
-                "{}\n{}",
-                include_str!("../../pipelines/tsuchiya2002.criteria.toml"),
-                text("[1.5, 2.0]")
-            ),
-            std::path::Path::new("c.toml"),
-        )
-        .unwrap()
-        .further_roofs;
+        let mut c = with_roofs(&[(1, "[1.5, 2.0]")]).unwrap();
         let x: Vec<f64> = (0..20).map(|j| 0.05 + 0.1 * j as f64).collect();
+        // 0.4 + x/H: peak at 1.95, reaching S_d at x/H 0.6.
         let rising: Vec<f64> = x.iter().map(|x| 0.4 + x).collect();
-        let mut e = drift();
-        let v_of =
-            |c: &Criteria, e: &Evidence| judge(c, e).into_iter().find(|v| v.id == "1.1").unwrap();
-        let v = |e: &Evidence| v_of(&c, e);
-        assert_eq!(v(&e).status, Status::Fail, "no profile: {}", v(&e).measured);
-        e.further_roofs = vec![RoofProfile {
-            roof: 1,
-            x_over_h: x.clone(),
-            s_over_sd: rising.clone(),
-        }];
-        assert_eq!(v(&e).status, Status::Pass, "{}", v(&e).measured);
-        assert!(v(&e).measured.contains("at x/H 1.95"), "{}", v(&e).measured);
-        e.further_roofs[0].s_over_sd = rising.iter().rev().cloned().collect();
-        assert_eq!(v(&e).status, Status::Fail, "falling: {}", v(&e).measured);
+        let verdict = |c: &Criteria, s: Option<Vec<f64>>| {
+            let mut e = drift();
+            e.further_roofs = s
+                .into_iter()
+                .map(|s_over_sd| RoofProfile {
+                    roof: 1,
+                    x_over_h: x.clone(),
+                    s_over_sd,
+                })
+                .collect();
+            judge(c, &e).into_iter().find(|v| v.id == "1.1").unwrap()
+        };
+        let status = |c: &Criteria, s: Option<Vec<f64>>| verdict(c, s).status;
+        assert_eq!(status(&c, None), Status::Fail);
+        let pass = verdict(&c, Some(rising.clone()));
+        assert_eq!(pass.status, Status::Pass, "{}", pass.measured);
+        assert!(pass.measured.contains("at x/H 1.95"), "{}", pass.measured);
+        let falling = rising.iter().rev().cloned().collect();
+        assert_eq!(status(&c, Some(falling)), Status::Fail);
         let mut early = rising.clone();
         early[12] = 9.0;
-        let early_copy = early.clone();
-        e.further_roofs[0].s_over_sd = early;
         assert_eq!(
-            v(&e).status,
+            status(&c, Some(early.clone())),
             Status::Fail,
-            "peak at 1.25: {}",
-            v(&e).measured
+            "peak at 1.25"
         );
-        // 0.4 + x/H reaches S_d at x/H 0.6: inside a reach window there, outside one upwind.
         c.further_roofs[0].reach_window_x_over_h = Some([0.5, 0.7]);
-        e.further_roofs[0].s_over_sd = rising.clone();
-        assert_eq!(
-            v_of(&c, &e).status,
-            Status::Pass,
-            "{}",
-            v_of(&c, &e).measured
-        );
-        assert!(
-            v_of(&c, &e).measured.contains("from x/H 0.60"),
-            "{}",
-            v_of(&c, &e).measured
-        );
+        let v = verdict(&c, Some(rising.clone()));
+        assert_eq!(v.status, Status::Pass, "{}", v.measured);
+        assert!(v.measured.contains("from x/H 0.60"), "{}", v.measured);
         c.further_roofs[0].reach_window_x_over_h = Some([1.0, 1.6]);
-        assert_eq!(
-            v_of(&c, &e).status,
-            Status::Fail,
-            "{}",
-            v_of(&c, &e).measured
-        );
-        // Nothing deeper than S_d: no drift to begin anywhere.
-        e.further_roofs[0].s_over_sd = rising.iter().map(|s| 0.3 * s).collect();
+        assert_eq!(status(&c, Some(rising.clone())), Status::Fail);
         c.further_roofs[0].reach_window_x_over_h = Some([0.0, 2.0]);
-        assert_eq!(
-            v_of(&c, &e).status,
-            Status::Fail,
-            "{}",
-            v_of(&c, &e).measured
-        );
-        e.further_roofs[0].s_over_sd = early_copy;
-        c.further_roofs[0].reach_window_x_over_h = None;
+        let shallow = rising.iter().map(|s| 0.3 * s).collect();
+        assert_eq!(status(&c, Some(shallow)), Status::Fail, "no drift");
         c.further_roofs[0].judgement = Judgement::Report;
-        assert_eq!(v_of(&c, &e).status, Status::Info);
-        let base = include_str!("../../pipelines/tsuchiya2002.criteria.toml");
-        let e0 = Criteria::parse(
-            &format!(
-                "{base}\n{}",
-                text("[1.5, 2.0]").replace("roof = 1", "roof = 0")
-            ),
-            std::path::Path::new("c.toml"),
-        )
-        .unwrap_err()
-        .to_string();
+        assert_eq!(status(&c, Some(early)), Status::Info);
+    }
+
+    /// Roof 0, a roof twice or a reversed window are refused in the file; a roof the scene
+    /// lacks by `check_roofs`, naming the file, the key and the count.
+    #[test]
+    fn further_roofs_are_checked_in_the_file_and_against_the_scene() {
+        let e = |r: Result<Criteria, crate::scene::SceneError>| r.unwrap_err().to_string();
+        let e0 = e(with_roofs(&[(0, "[1.5, 2.0]")]));
         assert!(
             e0.contains("further_roof[0].roof") && e0.contains("drift roof"),
             "{e0}"
         );
-        let twice = format!("{base}\n{}{}", text("[1.5, 2.0]"), text("[1.0, 2.0]"));
-        let e2 = Criteria::parse(&twice, std::path::Path::new("c.toml"))
-            .unwrap_err()
-            .to_string();
+        let e2 = e(with_roofs(&[(1, "[1.5, 2.0]"), (1, "[1.0, 2.0]")]));
         assert!(
             e2.contains("further_roof[1].roof") && e2.contains("once"),
             "{e2}"
         );
-        let bad = Criteria::parse(
-            &format!("{base}\n{}", text("[2.0, 1.5]")),
-            std::path::Path::new("c.toml"),
-        )
-        .unwrap_err()
-        .to_string();
+        let bad = e(with_roofs(&[(1, "[2.0, 1.5]")]));
         assert!(
             bad.contains("further_roof[0].peak_window_x_over_h") && bad.contains("[2, 1.5]"),
             "{bad}"
         );
-        let ok = Criteria::parse(
-            &format!("{base}\n{}", text("[1.5, 2.0]")),
-            std::path::Path::new("c.toml"),
-        )
-        .unwrap();
-        assert!(ok.check_roofs(std::path::Path::new("c.toml"), 2).is_ok());
+        let ok = with_roofs(&[(1, "[1.5, 2.0]")]).unwrap();
+        assert!(ok.check_roofs(Path::new("c.toml"), 2).is_ok());
         let lacks = ok
-            .check_roofs(std::path::Path::new("c.toml"), 1)
+            .check_roofs(Path::new("c.toml"), 1)
             .unwrap_err()
             .to_string();
         assert!(

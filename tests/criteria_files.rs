@@ -164,6 +164,21 @@ fn every_criteria_file_passes_a_paper_like_drift_and_fails_a_broken_one() {
                 "{name}: {id}'s defect broke (0)"
             );
         }
+        // A drift deeper than S_d from the windward edge (the same rise and peak, 0.6 S_d
+        // deeper) begins at the edge: outside a reach window inside the roof.
+        if let Some([lo, _]) = c.drift_rise.reach_window_x_over_h.filter(|w| w[0] > 0.0) {
+            let mut long = good.clone();
+            long.s_over_sd.iter_mut().for_each(|s| *s += 0.6);
+            let want = match c.drift_rise.judgement {
+                Judgement::Required => Status::Fail,
+                Judgement::Report => Status::Info,
+            };
+            assert_eq!(
+                status(&c, &long, "1"),
+                want,
+                "{name}: a drift from x/H 0 against {lo}"
+            );
+        }
         for f in &c.further_roofs {
             let mut flat = good.clone();
             for p in flat.further_roofs.iter_mut().filter(|p| p.roof == f.roof) {

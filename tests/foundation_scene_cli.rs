@@ -264,6 +264,13 @@ fn a_given_inflow_box_is_checked_by_key() {
             "1",
             vec!["couple.inflow_box_x_m", "couple.input_mode 2 or 3"],
         ),
+        // A value that is not a number is the range rule's, not the presence rule's.
+        (
+            "[nan, 1.6]",
+            "[0.32, 0.4]",
+            "2",
+            vec!["couple.inflow_box_x_m", "[NaN, 1.6]", "must be [x0, x1]"],
+        ),
     ];
     for (i, (x, z, mode, names)) in cases.iter().enumerate() {
         let mut text = with_box(x, z, mode);

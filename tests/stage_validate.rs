@@ -270,6 +270,19 @@ fn a_further_roof_the_scene_lacks_is_refused_before_the_run() {
     for args in [
         vec!["estimate", "--scene", s, "--criteria", c],
         vec!["next", "--scene", s, "--criteria", c, "--profile", p],
+        vec![
+            "report",
+            "--scene",
+            s,
+            "--criteria",
+            c,
+            "--run",
+            p,
+            "--profile",
+            p,
+            "-o",
+            p,
+        ],
     ] {
         let o = run(&args);
         let err = String::from_utf8_lossy(&o.stderr);

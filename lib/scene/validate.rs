@@ -42,12 +42,22 @@ impl Checker<'_> {
         ok: bool,
         allowed: impl Into<String>,
     ) -> Result<(), SceneError> {
+        let finite = v.is_none_or(|p| p.iter().all(|x| x.is_finite()));
+        self.pair_given(key, v, ok && finite, allowed)
+    }
+    /// `pair` for a rule about whether the key is given at all: its values are another rule's.
+    fn pair_given(
+        &self,
+        key: &str,
+        v: Option<[f64; 2]>,
+        ok: bool,
+        allowed: impl Into<String>,
+    ) -> Result<(), SceneError> {
         if let Some(r) = &self.record {
             r.borrow_mut().push((key.into(), allowed.into()));
             return Ok(());
         }
-        let finite = v.is_none_or(|p| p.iter().all(|x| x.is_finite()));
-        if ok && finite {
+        if ok {
             return Ok(());
         }
         Err(SceneError::Range {
@@ -359,7 +369,7 @@ fn inflow_box_rules(s: &Scene, c: &Checker, d_max: f64) -> Result<(), SceneError
     ];
     for (k, (key, v)) in given.iter().enumerate() {
         let (other, w) = given[1 - k];
-        c.pair(
+        c.pair_given(
             key,
             *v,
             v.is_none() || (!no_inflow && w.is_some()),

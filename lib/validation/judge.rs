@@ -580,6 +580,18 @@ mod tests {
             bad.contains("further_roof[0].peak_window_x_over_h") && bad.contains("[2, 1.5]"),
             "{bad}"
         );
+        let reach = Criteria::parse(
+            &CASE1_FILE.replace(
+                "[drift_rise]\n",
+                "[drift_rise]\nreach_window_x_over_h = [2.0, 1.0]\n",
+            ),
+            Path::new("c.toml"),
+        );
+        let reach = e(reach);
+        assert!(
+            reach.contains("drift_rise.reach_window_x_over_h"),
+            "{reach}"
+        );
         let ok = with_roofs(&[(1, "[1.5, 2.0]")]).unwrap();
         assert!(ok.check_roofs(Path::new("c.toml"), 2).is_ok());
         let lacks = ok

@@ -85,11 +85,15 @@ $(error SCALE = $(SCALE): allowed values are full and cg2)
 endif
 PAPER_CASES  := tsuchiya2002 zhao2016-case2 zhao2016-table4-h050 zhao2016-table4-h075 zhao2016-case3 zhao2016-case4
 PAPER_SUFFIX := $(if $(filter cg2,$(SCALE)),-cg2,)
+# Case 1 again with another particle seed: the two realisations' difference is the report's
+# yardstick for "the same form", once the second has run.
+PAPER_SCATTER := tsuchiya2002-seed2$(PAPER_SUFFIX)
+PAPER_SCATTER_ARG := $(if $(wildcard out/$(PAPER_SCATTER)/profile/profile.csv),--scatter-case pipelines/$(PAPER_SCATTER).toml=out/$(PAPER_SCATTER))
 PAPER_STATUS := out/paper/status$(PAPER_SUFFIX).tsv
 paper: build
 	@mkdir -p out/paper; [ -s $(PAPER_STATUS) ] || printf 'case\texit\treport\n' > $(PAPER_STATUS)
 	@# Each case's line replaces its earlier one; the cases not run now keep theirs.
-	@for c in $(PAPER_CASES); do \
+	@for c in $(PAPER_CASES) tsuchiya2002-seed2; do \
 	  n=$$c$(PAPER_SUFFIX); \
 	  if [ $$c = tsuchiya2002 ]; then r=$(if $(PAPER_SUFFIX),validation/case1-cg2,validation); else r=validation/paper/$$n; fi; \
 	  $(MAKE) --no-print-directory -o build validate SCENE=pipelines/$$n.toml REPORT=$$r; rc=$$?; \
@@ -101,7 +105,7 @@ paper: build
 # Fig. 11 and 12, the table per case and the verdicts (lib/validation/paper.rs) from whatever
 # cases have finished; the others are listed as not yet run.
 paper-report: build
-	$(BIN)/snowdrift-validate paper $(foreach c,$(PAPER_CASES),--case pipelines/$(c)$(PAPER_SUFFIX).toml=out/$(c)$(PAPER_SUFFIX)) \
+	$(BIN)/snowdrift-validate paper $(foreach c,$(PAPER_CASES),--case pipelines/$(c)$(PAPER_SUFFIX).toml=out/$(c)$(PAPER_SUFFIX)) $(PAPER_SCATTER_ARG) \
 	  --title "The paper's cases$(if $(PAPER_SUFFIX), in coarse grains (l = 2))" -o validation/paper$(PAPER_SUFFIX)
 
 # The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.

@@ -236,7 +236,7 @@ fn every_paper_scene_validates_and_matches_its_table_row() {
             "zhao2016-case4" => (0.0, 12.0, 3, 500.0, Some(43_353)),
             "zhao2016-table4-h075" => (0.075, 24.0, 1, 0.0, None),
             "zhao2016-table4-h050" => (0.05, 24.0, 1, 0.0, None),
-            "tsuchiya2002" => (0.1, 24.0, 1, 0.0, Some(124_720)),
+            "tsuchiya2002" | "tsuchiya2002-seed2" => (0.1, 24.0, 1, 0.0, Some(124_720)),
             _ => continue,
         };
         let per_slab = s.couple.inflow_rate_per_s * 0.011 / s.geometry.span_m;

@@ -72,6 +72,8 @@ pub fn paper_rows(path: &Path) -> Result<Vec<PaperRow>, String> {
 pub fn paper_case(name: &str) -> Option<(u8, u8, &'static str)> {
     match name.trim_end_matches("-cg2") {
         "tsuchiya2002" => Some((3, 1, "Case 1")),
+        // Its second realisation (another particle seed): the yardstick of shape differences.
+        "tsuchiya2002-seed2" => Some((3, 1, "Case 1, seed 2")),
         "zhao2016-case2" => Some((3, 2, "Case 2")),
         "zhao2016-case3" => Some((3, 3, "Case 3")),
         "zhao2016-case4" => Some((3, 4, "Case 4")),

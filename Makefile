@@ -88,7 +88,7 @@ PAPER_SUFFIX := $(if $(filter cg2,$(SCALE)),-cg2,)
 # Case 1 again with another particle seed: the two realisations' difference is the report's
 # yardstick for "the same form", once the second has run.
 PAPER_SCATTER := tsuchiya2002-seed2$(PAPER_SUFFIX)
-PAPER_SCATTER_ARG := $(if $(wildcard out/$(PAPER_SCATTER)/profile/profile.csv),--scatter-case pipelines/$(PAPER_SCATTER).toml=out/$(PAPER_SCATTER))
+PAPER_SCATTER_ARG := $(if $(wildcard out/$(PAPER_SCATTER)/run/done),--scatter-case pipelines/$(PAPER_SCATTER).toml=out/$(PAPER_SCATTER))
 PAPER_STATUS := out/paper/status$(PAPER_SUFFIX).tsv
 paper: build
 	@mkdir -p out/paper; [ -s $(PAPER_STATUS) ] || printf 'case\texit\treport\n' > $(PAPER_STATUS)

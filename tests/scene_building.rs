@@ -207,7 +207,7 @@ fn roof_surfaces_know_the_step_and_the_parapet() {
     assert!((r[1].z_m - 1.8).abs() < 1e-15 && r[1].snow);
     assert_eq!(r[2].leeward, Leeward::Edge);
     assert_eq!(three.snow_surfaces().len(), 2);
-    assert_eq!(three.drift_roof().unwrap().x1_m, 10.0);
+    assert_eq!(three.snow_surfaces()[0].x1_m, 10.0);
     // A parapet 0.1 m wide and 0.3 m tall on the leeward end of a 3 m roof: the roof is what
     // the parapet leaves, and the parapet's own top is a bare surface.
     let parapet = Building {
@@ -223,7 +223,6 @@ fn roof_surfaces_know_the_step_and_the_parapet() {
         other => panic!("{other:?}"),
     }
     assert_eq!((r[1].x0_m, r[1].z_m, r[1].snow), (10.9, 1.2, false));
-    assert_eq!(parapet.top_m(), 1.2);
     assert_eq!(parapet.windward_block().x0_m, 8.0);
     // The bed of each roof lies below the top of what rises at its end; past an open edge
     // nothing bounds it (a single flat roof, the top of a building).

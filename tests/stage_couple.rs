@@ -449,9 +449,7 @@ fn the_bed_does_not_enter_the_first_step_as_a_mass_sink() {
     let run_dir = c.dir.join("run");
     let (code, o) = couple(&c, &["--max-cfd-steps", "3"]);
     assert_eq!(code, 75, "{o}");
-    let f = latest_in(&run_dir, "ckpt").unwrap();
-    let r = CheckpointReader::open(&f, &[Stage::Couple]).unwrap();
-    let ts: TimeSeries = r.restore().unwrap();
+    let (_, ts) = last_checkpoint(&run_dir);
     let cfl = ts.column("cfl").unwrap().to_vec();
     let a_min = ts.column("alpha_f_min").unwrap().to_vec();
     println!("first steps: cell Courant {cfl:?}, min alpha_F {a_min:?}");
@@ -474,11 +472,7 @@ fn an_inflow_that_cannot_keep_up_says_so() {
     let run_dir = c.dir.join("run");
     let (code, o) = couple(&c, &["--max-cfd-steps", "3"]);
     assert_eq!(code, 75, "{o}");
-    let f = latest_in(&run_dir, "ckpt").unwrap();
-    let ts: TimeSeries = CheckpointReader::open(&f, &[Stage::Couple])
-        .unwrap()
-        .restore()
-        .unwrap();
+    let (_, ts) = last_checkpoint(&run_dir);
     let (t, ins, owed) = (
         ts.last("time").unwrap(),
         ts.last("particles_inserted").unwrap(),
@@ -496,6 +490,14 @@ fn an_inflow_that_cannot_keep_up_says_so() {
         o.contains("warning: the inflow is") && o.contains("inflow_owed"),
         "{o}"
     );
+}
+
+/// The newest checkpoint of a coupled run and its diagnostics.
+fn last_checkpoint(run_dir: &Path) -> (CheckpointReader, TimeSeries) {
+    let f = latest_in(run_dir, "ckpt").unwrap();
+    let r = CheckpointReader::open(&f, &[Stage::Couple]).unwrap();
+    let ts = r.restore().unwrap();
+    (r, ts)
 }
 
 /// The coupled stage on a prepared case into `<dir>/run`, quiet, with extra arguments.
@@ -529,9 +531,7 @@ fn the_inflow_enters_in_the_box_the_scene_gives() {
     let run_dir = c.dir.join("run");
     let (code, o) = couple(&c, &["--max-cfd-steps", "3"]);
     assert_eq!(code, 75, "{o}");
-    let f = latest_in(&run_dir, "ckpt").unwrap();
-    let r = CheckpointReader::open(&f, &[Stage::Couple]).unwrap();
-    let ts: TimeSeries = r.restore().unwrap();
+    let (r, ts) = last_checkpoint(&run_dir);
     let inserted = ts.last("particles_inserted").unwrap() as usize;
     let p = restore_dem(&r).unwrap().particles;
     let tol = 1e-4;

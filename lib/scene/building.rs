@@ -149,11 +149,6 @@ impl Building {
             })
     }
 
-    /// The building's top [m].
-    pub fn top_m(&self) -> f64 {
-        self.blocks.iter().map(|b| b.height_m).fold(0.0, f64::max)
-    }
-
     /// The windward block: the first the wind meets (smallest x0, then the tallest there).
     pub fn windward_block(&self) -> &Block {
         self.blocks
@@ -210,11 +205,6 @@ impl Building {
             .into_iter()
             .filter(|r| r.snow)
             .collect()
-    }
-
-    /// The drift roof: the first snow-covered surface.
-    pub fn drift_roof(&self) -> Option<RoofSurface> {
-        self.snow_surfaces().into_iter().next()
     }
 
     /// What a surface of block `i` ending at `x1` and level `z` meets at its leeward end, and

@@ -12,10 +12,12 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    fn range(
+    /// One rule on `key`: recorded for the reference, or passed when `ok`, else refused showing
+    /// the value as `shown` writes it.
+    fn rule(
         &self,
         key: &str,
-        v: f64,
+        shown: impl FnOnce() -> String,
         ok: bool,
         allowed: impl Into<String>,
     ) -> Result<(), SceneError> {
@@ -23,16 +25,24 @@ impl Checker<'_> {
             r.borrow_mut().push((key.into(), allowed.into()));
             return Ok(());
         }
-        if ok && v.is_finite() {
-            Ok(())
-        } else {
-            Err(SceneError::Range {
-                file: self.file.to_path_buf(),
-                key: key.into(),
-                value: format!("{v}"),
-                allowed: allowed.into(),
-            })
+        if ok {
+            return Ok(());
         }
+        Err(SceneError::Range {
+            file: self.file.to_path_buf(),
+            key: key.into(),
+            value: shown(),
+            allowed: allowed.into(),
+        })
+    }
+    fn range(
+        &self,
+        key: &str,
+        v: f64,
+        ok: bool,
+        allowed: impl Into<String>,
+    ) -> Result<(), SceneError> {
+        self.rule(key, || format!("{v}"), ok && v.is_finite(), allowed)
     }
     /// `range` for a key holding [lo, hi] (or left out), shown as written.
     fn pair(
@@ -53,22 +63,11 @@ impl Checker<'_> {
         ok: bool,
         allowed: impl Into<String>,
     ) -> Result<(), SceneError> {
-        if let Some(r) = &self.record {
-            r.borrow_mut().push((key.into(), allowed.into()));
-            return Ok(());
-        }
-        if ok {
-            return Ok(());
-        }
-        Err(SceneError::Range {
-            file: self.file.to_path_buf(),
-            key: key.into(),
-            value: match v {
-                Some([a, b]) => format!("[{a}, {b}]"),
-                None => "left out".into(),
-            },
-            allowed: allowed.into(),
-        })
+        let shown = || match v {
+            Some([a, b]) => format!("[{a}, {b}]"),
+            None => "left out".into(),
+        };
+        self.rule(key, shown, ok, allowed)
     }
     fn positive(&self, key: &str, v: f64, unit: &str) -> Result<(), SceneError> {
         self.range(key, v, v > 0.0, format!("must be > 0 {unit}"))

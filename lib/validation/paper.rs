@@ -445,18 +445,22 @@ pub fn write(
     })
 }
 
-/// The last row of diagnostics.csv as (time, on roof, airborne, removed, inserted).
+/// The last row of diagnostics.csv as (time, on roof, airborne, removed, inserted), by the
+/// header's names.
 fn last_balance(text: &str) -> Option<[f64; 5]> {
-    let row = text
-        .lines()
-        .rev()
-        .find(|l| !l.starts_with('#') && !l.trim().is_empty() && !l.starts_with("time"))?;
-    let v: Vec<f64> = row
-        .split(',')
-        .take(5)
-        .map(|c| c.trim().parse().ok())
-        .collect::<Option<_>>()?;
-    v.try_into().ok()
+    let cols = crate::report::csv_columns(
+        text,
+        &[
+            "time",
+            "particles_on_roof",
+            "particles_airborne",
+            "particles_removed",
+            "particles_inserted",
+        ],
+    )
+    .ok()?;
+    let last = cols[0].len().checked_sub(1)?;
+    Some(std::array::from_fn(|c| cols[c][last]))
 }
 
 #[cfg(test)]

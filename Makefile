@@ -24,7 +24,8 @@ help:
 	@echo "make validate [SCENE=pipelines/quick.toml]  set up, build, run mesh -> ... for a scene"
 	@echo "make test                                   set up, build, run the test suite (release)"
 	@echo "make bench                                  throughput benchmarks (not part of the tests)"
-	@echo "make bench-dem                              DEM throughput and settled packing vs LIGGGHTS (~15 min)"
+	@echo "make bench-dem                              DEM throughput on three beds vs LIGGGHTS (~25 min)"
+	@echo "make bench-case1                            full-resolution Case 1 per simulated second, before issue 27 vs main (~10 min)"
 	@echo "make scaling                                cost per particle-step and per cell-step, 10^4 - 10^6 (~10 min)"
 	@echo "make stability                              DEM stability map: dt/T_R 0.05-2, cohesion on/off (~3 min)"
 	@echo "make bench-cfd                              steady air vs OpenFOAM simpleFoam on the same mesh (~25 min)"
@@ -325,6 +326,22 @@ bench-dem: deps $(PYENV)/.ready
 	  $(APT) update -qq && $(APT) install -y -qq liggghts >/dev/null; }
 	$(CARGO) bench --no-run --bench dem_peer
 	$(PY) benches/bench_dem.py --work out/bench-dem
+
+# The full-resolution Case 1's wall time per simulated second (issue 27): the build at
+# BENCH_BEFORE (the commit before issue 27's implicit dashpots, in a git worktree under out/)
+# against main, alternating, 0.01 s of coupled time each from one checkpoint of the Case 1 chain
+# with the drift forming (made here first when the chain has none: the settle and the first
+# 0.52 s, about 1 h on 2 idle cores). Last line: `ratio before/after wall per simulated second: X`.
+BENCH_BEFORE ?= 2634f8c
+BENCH_TREE   := out/bench-case1/before
+.PHONY: bench-case1
+bench-case1: build $(PYENV)/.ready
+	@[ -d $(BENCH_TREE) ] || git worktree add --detach $(BENCH_TREE) $(BENCH_BEFORE)
+	cd $(BENCH_TREE) && $(CARGO) build --release --bin snowdrift-couple --bin snowdrift-mesh
+	$(MAKE) --no-print-directory -o build out/tsuchiya2002/bed.h5 out/tsuchiya2002/run/flow0.h5 SCENE=pipelines/tsuchiya2002.toml
+	$(PY) benches/bench_case1.py --before-bin $(BENCH_TREE)/target/release \
+	  --before-scene $(BENCH_TREE)/pipelines/tsuchiya2002.toml --before-rev $(BENCH_BEFORE) \
+	  --record benches/bench_case1_last_run.txt
 
 # Cost per particle-step (10^4 - 10^6 grains) and per cell-step (10^4 - 10^6 cells), each point in
 # its own process for its peak memory; log-log chart with the fitted exponents (issue 8).

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`make bench-dem`: snowdrift's DEM against LIGGGHTS 3.8 on the same beds, 2 threads / 2 procs.
 
-    python3 benches/bench_dem.py [--work out/bench-dem] [--procs 2] [--repeats 5]
+    python3 benches/bench_dem.py [--work out/bench-dem] [--procs 2] [--repeats 5] [--deep-grains 20000]
 
 1. A loose jittered lattice of 2,000 grains over a 0.3 m roof block (make_bed.py; the bed is
    about 5 grains, 14 mm, deep; dt = 0.075 T_R = 5.93e-6 s) is settled
@@ -13,15 +13,31 @@
    two shared cores, and a cohesionless 0.1 m deep bed on a short roof block without side
    walls slumps off it (a 4,700-grain trial lost 85 % of its grains), so the tiled beds are
    shallower than Case 1 (14 mm): more of their grains sit at the free surface with fewer
-   contacts, which makes both engines' figures a little higher than on Case 1's bed. On these beds both engines run a fixed number of steps WITH cohesion
-   (LIGGGHTS `hertz tangential history cohesion sjkr rolling_friction cdt`; snowdrift
-   hertz_mindlin + linear_area + cdt with K doubled on OUR side, 22,000 J/m^3, because sjkr's
-   intersection disc is about twice our Hertz area pi R* delta). Restitution 0.06 in both
-   (LIGGGHTS refuses <= 0.05). Runs alternate ours / LIGGGHTS 2 procs / LIGGGHTS 1 proc,
-   `repeats` times per bed, so that machine load hits all alike; each run's ratio is ours over
-   the faster LIGGGHTS run (Open MPI with mpi_yield_when_idle, see `lig`).
-3. Prints both throughputs (median), the ratios and the solid fractions; the last line is
-   `ratio snowdrift/liggghts: X`, X the median of all paired ratios (both beds).
+   contacts, which makes both engines' figures a little higher than on Case 1's bed.
+3. The deep bed, made independently of the other two (deep_bed.py): 20,000 grains
+   (--deep-grains) of the same diameters and material, released from a loose lattice about
+   twice the bed's height, are poured under gravity and settled WITHOUT cohesion by LIGGGHTS
+   alone (run.py's settle mode, at most --deep-settle-steps) into a box of the other beds'
+   span (0.011 m, periodic in y), long enough (about 0.45 m) for a 0.1 m deep bed, with a
+   floor and two side walls that LIGGGHTS gets as primitive planes (`fix wall/gran ...
+   primitive type 2 zplane|xplane`), as its users set up a flat roof. snowdrift, which has no
+   x-plane wall, gets the same surfaces as its ground plane and two blocks whose inner faces
+   lie on those planes (dem_peer.rs); the walls are of the other beds' wall material
+   (E 3e10 Pa) in both. The settled bed is cached under --work (keyed by grains, depth and
+   step limit), so a rerun does not settle it again; its depth, solid fraction (bedstats.py)
+   and contacts per grain (geometric overlaps, deep_bed.py) are printed.
+4. On the three beds both engines run the same file for a fixed number of steps WITH cohesion
+   (500 steps on 20k, 100 on case1, 2,000 on the deep bed; the deep bed starts at rest from
+   LIGGGHTS's settled positions; LIGGGHTS `hertz tangential history cohesion sjkr
+   rolling_friction cdt`; snowdrift hertz_mindlin + linear_area + cdt with K doubled on OUR
+   side, 22,000 J/m^3, because sjkr's intersection disc is about twice our Hertz area
+   pi R* delta). Restitution 0.06 in both (LIGGGHTS refuses <= 0.05). Runs alternate
+   ours / LIGGGHTS 2 procs / LIGGGHTS 1 proc, `repeats` times per bed, so that machine load
+   hits all alike; each run's ratio is ours over the faster LIGGGHTS run (Open MPI with
+   mpi_yield_when_idle, see `lig`).
+5. Prints both throughputs (median) per second and per CPU-second, the contacts, the ratios
+   and the solid fractions; the last line is `ratio snowdrift/liggghts: X`, X the median of
+   all paired ratios (all three beds).
 """
 
 from __future__ import annotations
@@ -39,6 +55,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PEER = os.path.join(HERE, "peers", "liggghts")
 sys.path.insert(0, PEER)
 import bedstats  # noqa: E402
+import deep_bed  # noqa: E402
 
 CASE1_N = 126_911
 
@@ -108,6 +125,32 @@ def drop_seam_overlaps(csv_path, x0, length, span, max_ratio=0.02):
     return int((~keep).sum())
 
 
+def alternate(label, bcsv, bp, d, steps, n_act, a):
+    """`a.repeats` rounds of ours (2 threads) / LIGGGHTS `a.procs` procs / LIGGGHTS 1 proc on
+    one bed file, each round's ratio ours over the faster LIGGGHTS run."""
+    ro, rl, rl1, ratio, cpu_o, cpu_l = [], [], [], [], [], []
+    for k in range(a.repeats):
+        o = ours(["throughput", "--particles", bcsv, "--params", bp, "--steps", str(steps),
+                  "--repeats", "1"], 2)
+        l_ = lig(["--particles", bcsv, "--params", bp, "--mode", "throughput", "--steps",
+                  str(steps), "--workdir", os.path.join(d, "lig")], a.procs)
+        # LIGGGHTS on one process as well: on a loaded machine it can beat its 2-rank run,
+        # and the ratio is taken against the faster of the two (the stronger peer).
+        l1 = lig(["--particles", bcsv, "--params", bp, "--mode", "throughput", "--steps",
+                  str(steps), "--workdir", os.path.join(d, "lig1")], 1)
+        ro.append(o["particle_steps_per_s"])
+        cpu_o.append(o["particle_steps_per_cpu_s"])
+        rl.append(l_["particle_steps_per_s"])
+        rl1.append(l1["particle_steps_per_s"])
+        cpu_l.append(l_["particle_steps_per_cpu_s"])
+        ratio.append(ro[-1] / max(rl[-1], rl1[-1]))
+        print(f"  {label} run {k + 1}: snowdrift {ro[-1]:.3e} ({cpu_o[-1]:.3e}/CPU-s), "
+              f"liggghts {l_['procs']} procs {rl[-1]:.3e} (cpu share {l_['cpu_share']:.2f}), "
+              f"1 proc {rl1[-1]:.3e}; ratio {ratio[-1]:.2f}", flush=True)
+    return dict(n=n_act, steps=steps, ours=ro, lig=rl, lig1=rl1, ratio=ratio,
+                cpu_ours=cpu_o, cpu_lig=cpu_l, last_ours=o, last_lig=l_)
+
+
 def solid_fraction(csv_path, prm):
     import numpy as np
 
@@ -128,6 +171,11 @@ def main():
     ap.add_argument("--reuse-settled", action="store_true")
     ap.add_argument("--steps-20k", type=int, default=500)
     ap.add_argument("--steps-case1", type=int, default=100)
+    ap.add_argument("--deep-grains", type=int, default=20_000, help="grains of the deep bed")
+    ap.add_argument("--deep-depth-m", type=float, default=0.1, help="settled depth aimed at")
+    ap.add_argument("--deep-settle-steps", type=int, default=100_000,
+                    help="most LIGGGHTS steps for pouring and settling the deep bed")
+    ap.add_argument("--steps-deep", type=int, default=2000)
     a = ap.parse_args()
     w = os.path.abspath(a.work)
     os.makedirs(w, exist_ok=True)
@@ -184,39 +232,77 @@ def main():
         dropped = drop_seam_overlaps(bcsv, sx0, sx1 - sx0, prm["span_m"])
         n_act = sum(1 for _ in open(bcsv)) - 1
         print(f"  {label}: {n_act} grains ({dropped} dropped at the tile joints)", flush=True)
-        ro, rl, rl1, ratio, cpu_o, cpu_l = [], [], [], [], [], []
-        for k in range(a.repeats):
-            o = ours(["throughput", "--particles", bcsv, "--params", bp, "--steps", str(steps),
-                      "--repeats", "1"], 2)
-            l_ = lig(["--particles", bcsv, "--params", bp, "--mode", "throughput", "--steps",
-                      str(steps), "--workdir", os.path.join(d, "lig")], a.procs)
-            # LIGGGHTS on one process as well: on a loaded machine it can beat its 2-rank run,
-            # and the ratio is taken against the faster of the two (the stronger peer).
-            l1 = lig(["--particles", bcsv, "--params", bp, "--mode", "throughput", "--steps",
-                      str(steps), "--workdir", os.path.join(d, "lig1")], 1)
-            ro.append(o["particle_steps_per_s"])
-            cpu_o.append(o["particle_steps_per_cpu_s"])
-            rl.append(l_["particle_steps_per_s"])
-            rl1.append(l1["particle_steps_per_s"])
-            cpu_l.append(l_["particle_steps_per_cpu_s"])
-            ratio.append(ro[-1] / max(rl[-1], rl1[-1]))
-            print(f"  {label} run {k + 1}: snowdrift {ro[-1]:.3e} ({cpu_o[-1]:.3e}/CPU-s), "
-                  f"liggghts {l_['procs']} procs {rl[-1]:.3e} (cpu share {l_['cpu_share']:.2f}), "
-                  f"1 proc {rl1[-1]:.3e}; ratio {ratio[-1]:.2f}", flush=True)
-        res[label] = dict(n=n_act, steps=steps, ours=ro, lig=rl, lig1=rl1, ratio=ratio,
-                          cpu_ours=cpu_o, cpu_lig=cpu_l, last_ours=o, last_lig=l_)
+        res[label] = alternate(label, bcsv, bp, d, steps, n_act, a)
+
+    # 3. The deep bed: poured and settled without cohesion by LIGGGHTS alone, walls as its
+    # primitives; cached under --work (keyed by its inputs), so a rerun does not settle again.
+    dd = os.path.join(w, f"deep_{a.deep_grains}")
+    key = dict(n=a.deep_grains, depth_m=a.deep_depth_m, settle_max_steps=a.deep_settle_steps)
+    cache = os.path.join(dd, "settle.json")
+    s_deep = None
+    if os.path.exists(cache):
+        c = json.load(open(cache))
+        if c.get("key") == key and os.path.exists(c["lig"]["settled_csv"]):
+            s_deep, deep_made = c["lig"], c["made"]
+    dprm_path = os.path.join(dd, "loose", "params.json")
+    print(f"deep bed: LIGGGHTS pours and settles {a.deep_grains} grains (no cohesion, primitive floor "
+          f"and side walls) ...", flush=True)
+    if s_deep is None:
+        deep_made = run_json([sys.executable, os.path.join(PEER, "deep_bed.py"), "--n", str(a.deep_grains),
+                              "--depth", str(a.deep_depth_m), "--out-dir", os.path.join(dd, "loose")])
+        s_deep = lig(["--particles", os.path.join(dd, "loose", "particles.csv"), "--params", dprm_path,
+                      "--mode", "settle", "--steps", str(a.deep_settle_steps),
+                      "--workdir", os.path.join(dd, "lig_settle")], a.settle_procs or a.procs)
+        json.dump(dict(key=key, made=deep_made, lig=s_deep), open(cache, "w"), indent=1)
+    else:
+        print(f"  (settled deep bed reused from {cache})")
+    with open(dprm_path) as f:
+        dprm = json.load(f)
+    # The start file of both engines: the settled positions, no velocities (both start at rest).
+    import numpy as np
+
+    st = np.genfromtxt(s_deep["settled_csv"], delimiter=",", names=True)
+    bdir = os.path.join(dd, "bed")
+    os.makedirs(bdir, exist_ok=True)
+    dcsv = os.path.join(bdir, "particles.csv")
+    with open(dcsv, "w") as f:
+        f.write("id,x,y,z,radius\n")
+        for i in range(len(st)):
+            f.write(f"{i},{st['x'][i]:.9g},{st['y'][i]:.9g},{st['z'][i]:.9g},{st['radius'][i]:.9g}\n")
+    dprm["cohesion"] = True
+    dbp = os.path.join(bdir, "params.json")
+    with open(dbp, "w") as f:
+        json.dump(dprm, f, indent=1)
+    n_deep = len(st)
+    pairs, wallc = deep_bed.count_contacts(st["x"], st["y"], st["z"], st["radius"], dprm["span_m"],
+                                           dprm["primitive_walls"])
+    fig = bedstats.bed_figures(st["x"], st["z"], st["radius"], dprm["span_m"], dprm["boxes"], dprm["ground_z"])
+    z_deep = (2 * pairs + wallc) / n_deep
+    print(f"  liggghts: {s_deep['steps']} steps (dt {dprm['dt_s']:.3e} s), settled {s_deep['settled']}, "
+          f"{s_deep['wall_s']:.1f} s loop on {s_deep['procs']} procs; "
+          f"box {deep_made['box_length_m']:.4f} m x {dprm['span_m']} m, "
+          f"depth {fig.get('bed_height_m', float('nan')):.4f} m, solid fraction {fig.get('solid_fraction'):.4f} "
+          f"(core {fig.get('solid_fraction_core') or float('nan'):.4f}), {n_deep} grains "
+          f"({s_deep['n_lost']} lost), {z_deep:.2f} contacts per grain "
+          f"((2 x {pairs} pairs + {wallc} on walls) / {n_deep})", flush=True)
+    res["deep"] = alternate("deep", dcsv, dbp, bdir, a.steps_deep, n_deep, a)
 
     print()
     print(f"DEM throughput, particle-steps/s, median of {a.repeats} "
           f"(snowdrift {2} threads, LIGGGHTS {s_lig['procs']} procs, dt {prm['dt_s']:.3e} s):")
     for label, r in res.items():
         print(f"  {label:5s} N={r['n']:6d} x {r['steps']} steps: snowdrift {statistics.median(r['ours']):.3e} "
-              f"(per CPU-s {statistics.median(r['cpu_ours']):.3e}, contacts {r['last_ours']['contacts']}), "
+              f"(per CPU-s {statistics.median(r['cpu_ours']):.3e}, contacts {r['last_ours']['contacts']} "
+              f"at the end, {2 * r['last_ours']['contacts'] / r['n']:.2f} per grain without walls), "
               f"liggghts {statistics.median(r['lig']):.3e} on {a.procs} procs (per CPU-s incl. start-up "
               f"{statistics.median(r['cpu_lig']):.3e}), {statistics.median(r['lig1']):.3e} on 1; "
               f"ratio {statistics.median(r['ratio']):.2f}")
     print(f"settled solid fraction (no cohesion, bedstats.py): snowdrift {phi_o:.4f}, liggghts {phi_l:.4f}, "
           f"difference {abs(phi_o - phi_l):.4f}; core {phic_o:.4f} vs {phic_l:.4f}")
+    print(f"deep bed (settled by LIGGGHTS, primitive walls, dt {dprm['dt_s']:.3e} s): depth "
+          f"{fig.get('bed_height_m', float('nan')):.4f} m, solid fraction {fig.get('solid_fraction'):.4f}, "
+          f"{z_deep:.2f} contacts per grain at the start ((2 x {pairs} pairs + {wallc} on walls) / {n_deep}); "
+          f"ratio {statistics.median(res['deep']['ratio']):.2f}")
     allr = [x for r in res.values() for x in r["ratio"]]
     print(f"ratio snowdrift/liggghts: {statistics.median(allr):.2f}")
 

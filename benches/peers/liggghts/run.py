@@ -14,12 +14,17 @@ Inputs
       is y0 <= y < y0 + span, input y wrapped into it), settle_ke_per_particle_J
       (default 2e-13 J, about 1 mm/s for a 3 mm particle of 30 kg/m^3),
       settle_check_every (steps, default 2000), mesh_segment_m (default 0.02:
-      the wall faces are cut into x-segments no longer than this).
+      the wall faces are cut into x-segments no longer than this),
+      primitive_walls [[kind, position], ...] (kind xplane|yplane|zplane: LIGGGHTS
+      primitive planes instead of the STL mesh, as its users set up a flat roof; the
+      ground_z and boxes of the same file must then describe the same planes for
+      snowdrift, which has no plane wall but z = const: deep_bed.py writes both).
 
 Model written (the LIGGGHTS equivalent of docs/design.md §3; what differs is listed
 in "notes" of the output):
   pair_style gran model hertz tangential history [cohesion sjkr] rolling_friction cdt,
-  the same for fix wall/gran on one STL mesh (ground plane + box faces),
+  the same for fix wall/gran on one STL mesh (ground plane + box faces) or, with
+  primitive_walls, on one primitive plane each,
   boundary f p f (particles leaving in x or z are lost and counted),
   fix gravity, fix nve/sphere.  Atom type 1 = snow, type 2 = the wall material.
 
@@ -217,9 +222,17 @@ pair_style      gran {model}
 pair_coeff      * *
 timestep        {prm['dt_s']:.10e}
 
-fix walls all mesh/surface file walls.stl type 2
+"""
+    prim = prm.get("primitive_walls")
+    if prim:
+        s += "# primitive planes (ground_z and boxes describe the same ones for snowdrift)\n"
+        for k, (kind, pos) in enumerate(prim):
+            s += f"fix wall{k} all wall/gran {model} primitive type 2 {kind} {float(pos):.10e}\n"
+    else:
+        s += f"""fix walls all mesh/surface file walls.stl type 2
 fix wall all wall/gran {model} mesh n_meshes 1 meshes walls
-fix grav all gravity {prm['gravity']:.8g} vector 0.0 0.0 -1.0
+"""
+    s += f"""fix grav all gravity {prm['gravity']:.8g} vector 0.0 0.0 -1.0
 fix integr all nve/sphere
 
 # settle criterion: mean kinetic energy (translation + rotation) of the particles
@@ -310,13 +323,17 @@ def main():
         if key not in prm:
             fail(2, f"{a.params}: missing key {key!r}")
     prm.setdefault("neighbor_skin_m", 0.0006)
+    for w in prm.get("primitive_walls") or []:
+        if len(w) != 2 or w[0] not in ("xplane", "yplane", "zplane"):
+            fail(2, f"{a.params}: primitive_walls entry {w!r} is not [xplane|yplane|zplane, position]")
     p = read_particles(a.particles)
     n0 = len(p["x"])
     os.makedirs(a.workdir, exist_ok=True)
     notes = []
 
     write_data(os.path.join(a.workdir, "particles.data"), p, prm)
-    write_stl(os.path.join(a.workdir, "walls.stl"), wall_triangles(prm))
+    if not prm.get("primitive_walls"):
+        write_stl(os.path.join(a.workdir, "walls.stl"), wall_triangles(prm))
     support = bedstats.support_surface(p["x"], prm["boxes"], prm["ground_z"])
     script = input_script(prm, a.mode, a.steps, notes, support)
     with open(os.path.join(a.workdir, "in.liggghts"), "w") as f:

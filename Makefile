@@ -338,7 +338,9 @@ BENCH_TREE   := out/bench-case1/before
 bench-case1: build $(PYENV)/.ready
 	@[ -d $(BENCH_TREE) ] || git worktree add --detach $(BENCH_TREE) $(BENCH_BEFORE)
 	cd $(BENCH_TREE) && $(CARGO) build --release --bin snowdrift-couple --bin snowdrift-mesh
-	$(MAKE) --no-print-directory -o build out/tsuchiya2002/bed.h5 out/tsuchiya2002/run/flow0.h5 SCENE=pipelines/tsuchiya2002.toml
+	@# Only when missing: a bed or air of an older build serves the bench as well (no re-settle).
+	@[ -f out/tsuchiya2002/bed.h5 ] && [ -f out/tsuchiya2002/run/flow0.h5 ] || \
+	  $(MAKE) --no-print-directory -o build out/tsuchiya2002/bed.h5 out/tsuchiya2002/run/flow0.h5 SCENE=pipelines/tsuchiya2002.toml
 	$(PY) benches/bench_case1.py --before-bin $(BENCH_TREE)/target/release \
 	  --before-scene $(BENCH_TREE)/pipelines/tsuchiya2002.toml --before-rev $(BENCH_BEFORE) \
 	  --record benches/bench_case1_last_run.txt

@@ -209,7 +209,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
                         force: [-o.force_i[0], -o.force_i[1], -o.force_i[2]],
                         torque: o.torque_j,
                         normal: nrm,
-                        damping: o.damping,
+                        damping: [o.damping[0], o.damping[1], o.damping[3]],
                     };
                     // The exact ratio (a division) only where it may beat the current peak;
                     // the margin covers the rounding of the product, so the exact maximum
@@ -301,7 +301,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
                         [-r.normal[0], -r.normal[1], -r.normal[2]],
                         r.damping[0],
                         r.damping[1],
-                        r.damping[3],
+                        r.damping[2],
                     );
                 }
             }

@@ -161,14 +161,15 @@ pub struct NeighbourList {
 }
 
 /// Force and torque on the pair's b side [N, N m], and for its point-implicit damping the
-/// pair's normal (from b to a) and dashpots [normal, tangential, rolling on a, rolling on b]
-/// (`dem::contact::ContactOutput::damping`).
+/// pair's normal (from b to a) and the dashpots b sees [normal, tangential, rolling on b]
+/// (`dem::contact::ContactOutput::damping` without a's rolling: the gather pass reads this
+/// back for every contact, so it holds nothing that pass does not use).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Reaction {
     pub force: V3,
     pub torque: V3,
     pub normal: V3,
-    pub damping: [f64; 4],
+    pub damping: [f64; 3],
 }
 
 /// Grid geometry of one rebuild.

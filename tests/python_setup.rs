@@ -25,7 +25,12 @@ fn pyenv_gives_every_script_its_imports() {
         String::from_utf8_lossy(&o.stderr)
     );
     let py = env.join("bin/python");
-    for script in ["benches/bench_dem.py", "benches/bench_cfd.py"] {
+    for script in [
+        "benches/bench_dem.py",
+        "benches/bench_cfd.py",
+        "benches/bench_case1.py",
+        "benches/peers/liggghts/deep_bed.py",
+    ] {
         let o = Command::new(&py)
             .current_dir(root)
             .args([script, "--help"])

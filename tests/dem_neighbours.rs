@@ -110,9 +110,9 @@ fn listed(nl: &NeighbourList, p: &Particles) -> std::collections::HashSet<(u64, 
 fn drift(horizon_steps: u32, steps: usize, span_m: f64) -> (u64, usize, usize) {
     let dom = domain(span_m);
     let mut p = cloud(1500, span_m, 7);
-    // The cap: 8 rest skins, or less where a cutoff would pass half the span.
-    let r_max = p.radius.iter().copied().fold(0.0, f64::max);
-    let cap = (8.0 * SKIN).min(0.5 * span_m - 2.0 * r_max);
+    // The cap: 8 rest skins, or half the span (the trigger's minimum image); a cutoff may pass
+    // half the span, and the brute-force list below must still be matched.
+    let cap = (8.0 * SKIN).min(0.5 * span_m);
     let mut nl = NeighbourList::new(SKIN, horizon_steps as f64 * DT);
     let mut wh = WallHistory::new(1, p.len());
     let mut pairs = 0;
@@ -173,7 +173,7 @@ fn drift(horizon_steps: u32, steps: usize, span_m: f64) -> (u64, usize, usize) {
 fn speed_scaled_skins_list_every_touching_pair_until_the_trigger() {
     let steps = 120;
     // Spans of 4 cells (a wide grain's stencil covers all of y), 13 (the stencil wraps) and
-    // 2 (the span, not 8 rest skins, caps the skin).
+    // 2 (the span, not 8 rest skins, caps the skin, and cutoffs pass half the span).
     for (span, min_ratio) in [(0.02, 3), (0.06, 3), (0.011, 2)] {
         let (fixed, w0, pairs0) = pool(2).install(|| drift(0, steps, span));
         let (scaled, w1, pairs1) = pool(2).install(|| drift(32, steps, span));

@@ -98,7 +98,7 @@ pub struct NeighbourList {
     pub skin_m: f64,
     /// Time over which a particle's speed at the rebuild sets its skin [s]: a grain moving at
     /// |v| gets 2 |v| horizon (at least `skin_m`, at most [`SKIN_CAP`] x `skin_m` and at most
-    /// what keeps its cutoffs within half the span), so at that speed it reaches half its skin
+    /// half the span), so at that speed it reaches half its skin
     /// after `horizon`. 0: every particle has `skin_m`.
     /// A few saltating grains then no longer set the rebuild rate of a whole resting bed.
     pub skin_horizon_s: f64,
@@ -505,8 +505,11 @@ impl NeighbourList {
         let base = self.skin_m;
         let w = domain.span_m;
         let r_max = parts.radius.iter().copied().fold(0.0, f64::max);
-        // No skin may take a pair's cutoff past half the span (the minimum image).
-        let skin_cap = (SKIN_CAP * base).min(0.5 * w - 2.0 * r_max).max(base);
+        // The trigger measures displacements by the minimum image, so half a skin (plus a
+        // step) must stay below half the span: skins up to half the span. A pair's cutoff may
+        // then pass half the span: a contact (r_i + r_j < w / 2, checked below) has one image,
+        // and a wide particle's search visits every y cell once when its stencil spans them.
+        let skin_cap = (SKIN_CAP * base).min(0.5 * w).max(base);
         // A reference is used only while it is one: the same particles, skins of the allowed
         // range, none farther than half its skin from it (a checkpoint from another writer may
         // carry anything).

@@ -31,7 +31,10 @@
    LIGGGHTS's settled positions; LIGGGHTS `hertz tangential history cohesion sjkr
    rolling_friction cdt`; snowdrift hertz_mindlin + linear_area + cdt with K doubled on OUR
    side, 22,000 J/m^3, because sjkr's intersection disc is about twice our Hertz area
-   pi R* delta). Restitution 0.06 in both (LIGGGHTS refuses <= 0.05). Runs alternate
+   pi R* delta). Restitution 0.06 in both (LIGGGHTS refuses <= 0.05). snowdrift takes its
+   dashpots point-implicitly, the stages' default, at LIGGGHTS' step (DEM_IMPLICIT_DAMPING=0:
+   explicitly, LIGGGHTS' scheme; the implicit ones cost more per step and pay for it by a
+   longer step, which this same-step comparison does not use). Runs alternate
    ours / LIGGGHTS 2 procs / LIGGGHTS 1 proc, `repeats` times per bed, so that machine load
    hits all alike; each run's ratio is ours over the faster LIGGGHTS run (Open MPI with
    mpi_yield_when_idle, see `lig`).

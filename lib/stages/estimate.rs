@@ -21,9 +21,11 @@ pub struct CostModel {
     pub settle_simulated_s_at_0_1_m: f64,
     /// The steady no-snow air, per fluid cell.
     pub air_steady_s_per_fluid_cell: f64,
-    /// The coupled run: DEM per particle-step (saltation included), air per fluid-cell CFD step,
-    /// and coupling plus I/O as a share of those two.
+    /// The coupled run: DEM per particle-step (saltation included) of coarse-grained parcels and
+    /// of real grains (a rebuild's share differs: the parcels' skins cannot widen as far within
+    /// the slab), air per fluid-cell CFD step, and coupling plus I/O as a share of those two.
     pub couple_dem_s_per_particle_step: f64,
+    pub couple_dem_s_per_particle_step_full_resolution: f64,
     pub couple_air_s_per_cell_step: f64,
     pub couple_overhead_share: f64,
 }
@@ -65,7 +67,12 @@ pub fn estimate(
     };
     let dem_steps = until_s / dt.dt_s;
     let cfd_steps = dem_steps / s.couple.dem_steps_per_cfd_step.max(1) as f64;
-    let couple = (n * dem_steps * m.couple_dem_s_per_particle_step
+    let dem_s_per_particle_step = if s.dem.coarse_grain_factor > 1.0 {
+        m.couple_dem_s_per_particle_step
+    } else {
+        m.couple_dem_s_per_particle_step_full_resolution
+    };
+    let couple = (n * dem_steps * dem_s_per_particle_step
         + fluid * cfd_steps * m.couple_air_s_per_cell_step)
         * (1.0 + m.couple_overhead_share);
     Ok(vec![

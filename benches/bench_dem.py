@@ -121,11 +121,17 @@ def drop_seam_overlaps(csv_path, x0, length, span, max_ratio=0.02):
             d = np.sqrt((x[j] - x[i]) ** 2 + dy ** 2 + (z[j] - z[i]) ** 2)
             over = (r[j] + r[i] - d) > max_ratio * np.minimum(r[i], r[j])
             keep[j[over]] = False
+    k = np.nonzero(keep)[0]
+    write_bed(csv_path, x[k], y[k], z[k], r[k])
+    return int((~keep).sum())
+
+
+def write_bed(csv_path, x, y, z, r):
+    """A start file both engines read: id,x,y,z,radius [m], ids 0.., no velocities."""
     with open(csv_path, "w") as f:
         f.write("id,x,y,z,radius\n")
-        for k, i in enumerate(np.nonzero(keep)[0]):
-            f.write(f"{k},{x[i]:.9g},{y[i]:.9g},{z[i]:.9g},{r[i]:.9g}\n")
-    return int((~keep).sum())
+        for k in range(len(x)):
+            f.write(f"{k},{x[k]:.9g},{y[k]:.9g},{z[k]:.9g},{r[k]:.9g}\n")
 
 
 def alternate(label, bcsv, bp, d, steps, n_act, a):
@@ -256,7 +262,8 @@ def main():
         s_deep = lig(["--particles", os.path.join(dd, "loose", "particles.csv"), "--params", dprm_path,
                       "--mode", "settle", "--steps", str(a.deep_settle_steps),
                       "--workdir", os.path.join(dd, "lig_settle")], a.settle_procs or a.procs)
-        json.dump(dict(key=key, made=deep_made, lig=s_deep), open(cache, "w"), indent=1)
+        with open(cache, "w") as f:
+            json.dump(dict(key=key, made=deep_made, lig=s_deep), f, indent=1)
     else:
         print(f"  (settled deep bed reused from {cache})")
     with open(dprm_path) as f:
@@ -268,10 +275,7 @@ def main():
     bdir = os.path.join(dd, "bed")
     os.makedirs(bdir, exist_ok=True)
     dcsv = os.path.join(bdir, "particles.csv")
-    with open(dcsv, "w") as f:
-        f.write("id,x,y,z,radius\n")
-        for i in range(len(st)):
-            f.write(f"{i},{st['x'][i]:.9g},{st['y'][i]:.9g},{st['z'][i]:.9g},{st['radius'][i]:.9g}\n")
+    write_bed(dcsv, st["x"], st["y"], st["z"], st["radius"])
     dprm["cohesion"] = True
     dbp = os.path.join(bdir, "params.json")
     with open(dbp, "w") as f:

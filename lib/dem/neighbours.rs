@@ -98,8 +98,8 @@ pub struct NeighbourList {
     pub skin_m: f64,
     /// Time over which a particle's speed at the rebuild sets its skin [s]: a grain moving at
     /// |v| gets 2 |v| horizon (at least `skin_m`, at most [`SKIN_CAP`] x `skin_m` and at most
-    /// half the span), so at that speed it reaches half its skin
-    /// after `horizon`. 0: every particle has `skin_m`.
+    /// half the span), so at that speed it reaches half its skin after `horizon`. 0: every
+    /// particle has `skin_m`.
     /// A few saltating grains then no longer set the rebuild rate of a whole resting bed.
     pub skin_horizon_s: f64,
     /// Per particle, its skin at the last rebuild [m] (array order).

@@ -1,9 +1,10 @@
 //! The force kernel, two passes over the particles in fixed chunks (docs/design.md §3):
 //! 1. owner pass: each particle evaluates the pairs it owns (partners with a larger id) in
 //!    partner-id order, sums their force and torque on itself, and stores the reaction on the
-//!    partner in the pair's own slot;
+//!    partner in that partner's slot of the b-ordered reaction array;
 //! 2. gather pass: each particle adds the reactions of the pairs where it is the partner, in
-//!    owner-id order, then its wall contacts in wall order, and takes the closing half kick.
+//!    owner-id order (its own contiguous run of that array), then its wall contacts in wall
+//!    order, and takes the closing half kick.
 //!
 //! Every sum has an order fixed by ids, so no floating-point result depends on the thread count,
 //! the list's build time or the array order. Each pass writes only slots its chunk owns.
@@ -116,6 +117,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
             omega: &[V3],
             own: &[u32],
             pb: &[u32],
+            b_slot: &[u32],
             slots: PairSlots,
         ) -> OverlapPeak;
     }
@@ -132,6 +134,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         omega: &[V3],
         own: &[u32],
         pb: &[u32],
+        b_slot: &[u32],
         slots: PairSlots,
     ) -> OverlapPeak {
         let (pos, radius, mass, inv_inertia, material) = (
@@ -157,8 +160,9 @@ impl<L: ContactLaw> Kernel<'_, L> {
             let mut ds = DampingBlock::default();
             for k in own[i] as usize..own[i + 1] as usize {
                 // SAFETY: k < np (own_start is a prefix sum ending at np); j < n (see `at`).
-                // Pair slots k of particle i's range are written only here, by the one task
-                // that holds particle i.
+                // Pair slots k of particle i's range, and their reaction slots b_slot[k] (a
+                // permutation of 0..np), are written only here, by the one task that holds
+                // particle i.
                 unsafe {
                     let j = at(pb, k) as usize;
                     let q = at(pos, j);
@@ -174,7 +178,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
                         // change, as most listed pairs stay apart.
                         if *t {
                             *slots.hist.get().add(k) = ContactHistory::default();
-                            *slots.reaction.get().add(k) = Reaction::default();
+                            *slots.reaction.get().add(at(b_slot, k) as usize) = Reaction::default();
                             *t = false;
                         }
                         continue;
@@ -205,7 +209,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
                     fs = add(fs, o.force_i);
                     ts = add(ts, o.torque_i);
                     ds.add(nrm, o.damping[0], o.damping[1], o.damping[2]);
-                    *slots.reaction.get().add(k) = Reaction {
+                    *slots.reaction.get().add(at(b_slot, k) as usize) = Reaction {
                         force: [-o.force_i[0], -o.force_i[1], -o.force_i[2]],
                         torque: o.torque_j,
                         normal: nrm,
@@ -257,12 +261,7 @@ impl<L: ContactLaw> Kernel<'_, L> {
         kick: Option<FusedKick>,
         dt_implicit: f64,
     ) -> (OverlapPeak, KickSummary) {
-        let (bs, bp, reaction, reach) = (
-            &nl.b_start[..],
-            &nl.b_pairs[..],
-            &nl.reaction[..],
-            &nl.wall_reach[..],
-        );
+        let (bs, reaction, reach) = (&nl.b_start[..], &nl.reaction[..], &nl.wall_reach[..]);
         let m = ch.force.len();
         let base = ch.base;
         // Chunk-local views of equal length, so that the loop below needs no bounds checks.
@@ -291,19 +290,15 @@ impl<L: ContactLaw> Kernel<'_, L> {
             // Without a branch on `touching`: a pair not in contact holds a zero reaction
             // (zeroed at the rebuild and when a contact ends), and adding +0.0 to a sum that
             // starts at +0.0 leaves its bits unchanged.
-            for &k in &bp[bs[l] as usize..bs[l + 1] as usize] {
-                // SAFETY: b_pairs holds pair indices < np (built with the pair arrays).
-                unsafe {
-                    let r = at(reaction, k as usize);
-                    fb = add(fb, r.force);
-                    tb = add(tb, r.torque);
-                    ds.add(
-                        [-r.normal[0], -r.normal[1], -r.normal[2]],
-                        r.damping[0],
-                        r.damping[1],
-                        r.damping[2],
-                    );
-                }
+            for r in &reaction[bs[l] as usize..bs[l + 1] as usize] {
+                fb = add(fb, r.force);
+                tb = add(tb, r.torque);
+                ds.add(
+                    [-r.normal[0], -r.normal[1], -r.normal[2]],
+                    r.damping[0],
+                    r.damping[1],
+                    r.damping[2],
+                );
             }
             let mut fs = add(force[l], fb);
             let mut ts = add(torque[l], tb);
@@ -448,6 +443,7 @@ pub fn compute_forces<L: ContactLaw>(
             && nl.touching.len() == np
             && nl.reaction.len() == np
             && nl.b_pairs.len() == np
+            && nl.b_slot.len() == np
             && ke.len() == n
             && dsum.len() == n
             && wh.n_walls >= walls.len().max(1)
@@ -487,7 +483,7 @@ pub fn compute_forces<L: ContactLaw>(
     // Pass 1: owned pairs.
     let peak_pairs = {
         let (vel, omega) = (&vel[..], &omega[..]);
-        let (own, pb) = (&nl.own_start[..], &nl.pair_b[..]);
+        let (own, pb, b_slot) = (&nl.own_start[..], &nl.pair_b[..], &nl.b_slot[..]);
         let slots = PairSlots {
             hist: SyncPtr(nl.hist.as_mut_ptr()),
             touching: SyncPtr(nl.touching.as_mut_ptr()),
@@ -500,7 +496,7 @@ pub fn compute_forces<L: ContactLaw>(
             .zip(dsum.par_chunks_mut(CHUNK))
             .enumerate()
             .map(move |(c, ((fc, tc), dc))| {
-                kern.owner_chunk(c * CHUNK, fc, tc, dc, vel, omega, own, pb, slots)
+                kern.owner_chunk(c * CHUNK, fc, tc, dc, vel, omega, own, pb, b_slot, slots)
             })
             .reduce(OverlapPeak::default, peak_max)
     };

@@ -115,8 +115,13 @@ pub struct NeighbourList {
     pub hist: Vec<ContactHistory>,
     /// In contact at the last force evaluation.
     pub touching: Vec<bool>,
-    /// Per pair, the force and torque on b from the last evaluation (valid where `touching`).
+    /// The force and torque on b from the last evaluation, in b order: slot `b_slot[k]` for
+    /// pair k (zero where the pair is not touching). The owner pass scatters its writes so
+    /// that the gather pass, which sums each particle's b side, reads one sequential stream:
+    /// stores are buffered, a scattered load stalls.
     pub reaction: Vec<Reaction>,
+    /// Per pair, its position in `b_pairs` (the inverse of that index).
+    pub b_slot: Vec<u32>,
     /// Pairs owned by particle i (i is a): `own_start[i]..own_start[i+1]`, sorted by partner id.
     pub own_start: Vec<u32>,
     /// Pairs in which particle i is b: `b_pairs[b_start[i]..b_start[i+1]]`, sorted by owner id.
@@ -445,6 +450,7 @@ impl NeighbourList {
         self.hist.clear();
         self.touching.clear();
         self.reaction.clear();
+        self.b_slot.clear();
     }
 
     /// Largest squared displacement since the last rebuild (y by minimum image), each weighted
@@ -863,6 +869,11 @@ impl NeighbourList {
                 let slice = unsafe { std::slice::from_raw_parts_mut(bp.get().add(s), e - s) };
                 slice.sort_unstable_by_key(|&k| ids[pa[k as usize] as usize]);
             });
+        }
+        self.b_slot.clear();
+        self.b_slot.resize(np, 0);
+        for (s, &k) in self.b_pairs.iter().enumerate() {
+            self.b_slot[k as usize] = s as u32;
         }
 
         // 7. Walls within reach until the next rebuild: a particle moves at most half its skin

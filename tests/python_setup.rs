@@ -29,6 +29,7 @@ fn pyenv_gives_every_script_its_imports() {
         "benches/bench_dem.py",
         "benches/bench_cfd.py",
         "benches/bench_case1.py",
+        "benches/compare_runs.py",
         "benches/peers/liggghts/deep_bed.py",
     ] {
         let o = Command::new(&py)

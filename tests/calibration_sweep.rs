@@ -56,8 +56,22 @@ fn parse(text: &str) -> Result<SweepPlan, String> {
 }
 
 #[test]
-fn calibration_sweep_plan_of_make_calibrate_is_valid() {
-    let p = in_root(|| SweepPlan::load("pipelines/calibrate/quick.toml")).unwrap();
+fn calibration_sweep_plans_of_make_calibrate_are_valid() {
+    // The quick scene's (the default CAL_PLAN) and the paper's roof (issue 26).
+    for plan in [
+        "pipelines/calibrate/quick.toml",
+        "pipelines/calibrate/roof-cg2.toml",
+    ] {
+        check_plan(plan);
+    }
+}
+
+fn check_plan(plan: &str) {
+    let p = in_root(|| SweepPlan::load(plan)).unwrap();
+    for q in &p.points {
+        let text = p.point_scene(q).unwrap();
+        Scene::parse(&text, Path::new(&q.id)).unwrap_or_else(|e| panic!("{plan} {}: {e}", q.id));
+    }
     let s = &p.spec;
     let n = s.inlet_speeds_m_s.len() * s.inflow_rates_per_s.len() * s.input_modes.len();
     assert_eq!(p.points.len(), n);
@@ -68,7 +82,7 @@ fn calibration_sweep_plan_of_make_calibrate_is_valid() {
         .expect("the plan names its target run");
     assert!(p.points.iter().any(|q| q.id == target));
     println!(
-        "plan: {} points, end {} s, ids {:?}",
+        "{plan}: {} points, end {} s, ids {:?}",
         n,
         s.end_time_s,
         p.points.iter().map(|q| &q.id).collect::<Vec<_>>()

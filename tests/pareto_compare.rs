@@ -154,6 +154,12 @@ fn study_figures_against_hand_values() {
         "{md}"
     );
     assert!(md.contains("240 (92 %)"), "{md}");
+    // Every two points: other - seed2 = (0, 0, -0.4, -0.2, 0.1, 0.2): L2 sqrt(0.25/6) = 0.204,
+    // largest 0.4; on the row of `other`, before its own (empty) cell.
+    assert!(
+        md.contains("Differences between every two points") && md.contains("0.204 / 0.400 | - |"),
+        "{md}"
+    );
     let csv = std::fs::read_to_string(tmp.join("out/summary.csv")).unwrap();
     assert_eq!(csv.lines().count(), 4);
 

@@ -323,6 +323,7 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
             );
         }
     }
+    s.push_str(&pairwise(rows));
     let _ = writeln!(
         s,
         "\nBare: leading bins with s/S_d < {BARE_S_OVER_SD}. End s/S_d: the last bins before the \
@@ -330,6 +331,42 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
          scaled to the criteria's slab. Cost: run/cost.tsv of the coupled stage.\n\n\
          ![final profiles](profiles.png)"
     );
+    s
+}
+
+/// The L2 and largest-bin difference of s/S_d between every two points with a profile, so that
+/// a reading can be set against two realisations of another setting, not only against the
+/// reference (issue 27: the new step against each of two old-step bed seeds, beside the two
+/// seeds against each other). Empty with fewer than three such points.
+pub fn pairwise(rows: &[PointFigures]) -> String {
+    let with: Vec<(&str, &Profile)> = rows
+        .iter()
+        .filter_map(|r| r.profile.as_ref().map(|p| (r.id.as_str(), p)))
+        .collect();
+    if with.len() < 3 {
+        return String::new();
+    }
+    let mut s = String::from(
+        "\nDifferences between every two points, L2 / largest bin of s/S_d (row against column):\n\n| |",
+    );
+    for (id, _) in &with {
+        let _ = write!(s, " {id} |");
+    }
+    s.push_str("\n|---|");
+    s.push_str(&"---|".repeat(with.len()));
+    s.push('\n');
+    for (a, pa) in &with {
+        let _ = write!(s, "| {a} |");
+        for (b, pb) in &with {
+            let cell = if a == b {
+                "-".to_string()
+            } else {
+                difference(pa, pb).map_or("-".into(), |(l2, mx)| format!("{l2:.3} / {mx:.3}"))
+            };
+            let _ = write!(s, " {cell} |");
+        }
+        s.push('\n');
+    }
     s
 }
 

@@ -132,7 +132,6 @@ def main() -> None:
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     all_ok = True
-    ke_ratios = []
     t = a.every
     while t <= t_end + 1e-9:
         row = [f"{t:.1f}"]
@@ -142,8 +141,6 @@ def main() -> None:
             row += [f"{va:.0f}", f"{vb:.0f}"]
             ok &= abs(va - vb) <= 3.0 * math.sqrt(max(va + vb, 1.0))
         ka, kb = at(sa, "ke_mean_j", t), at(sb, "ke_mean_j", t)
-        if ka > 0.0:
-            ke_ratios.append(kb / ka)
         row += [f"{ka:.3e}", f"{kb:.3e}", "yes" if ok else "**no**"]
         all_ok &= ok
         lines.append("| " + " | ".join(row) + " |")
@@ -172,14 +169,6 @@ def main() -> None:
                 "are correlated, and one realisation each cannot separate a bias of the setting "
                 "from the scatter of the drift).",
             ]
-    if ke_ratios:
-        ke_ratios.sort()
-        lines += [
-            "",
-            f"Mean kinetic energy, b over a: median {ke_ratios[len(ke_ratios) // 2]:.2f}, range "
-            f"{ke_ratios[0]:.2f}-{ke_ratios[-1]:.2f} over the {len(ke_ratios)} times (not judged: "
-            "the mean is carried by the few airborne grains, so it has no Poisson yardstick).",
-        ]
     for label, run in ((a.label_a, a.a), (a.label_b, a.b)):
         cost = os.path.join(run, "cost.tsv")
         if os.path.exists(cost):

@@ -87,9 +87,9 @@ endif
 PAPER_CASES  := tsuchiya2002 zhao2016-case2 zhao2016-table4-h050 zhao2016-table4-h075 zhao2016-case3 zhao2016-case4
 PAPER_SUFFIX := $(if $(filter cg2,$(SCALE)),-cg2,)
 # Case 1 again with another particle seed: the two realisations' difference is the report's
-# yardstick for "the same form", once the second has run.
+# yardstick for "the same form", once the second has run (or its record is kept).
 PAPER_SCATTER := tsuchiya2002-seed2$(PAPER_SUFFIX)
-PAPER_SCATTER_ARG := $(if $(wildcard out/$(PAPER_SCATTER)/run/done),--scatter-case pipelines/$(PAPER_SCATTER).toml=out/$(PAPER_SCATTER))
+PAPER_SCATTER_ARG := $(if $(wildcard out/$(PAPER_SCATTER)/run/done validation/paper$(PAPER_SUFFIX)/cases/$(PAPER_SCATTER).json),--scatter-case pipelines/$(PAPER_SCATTER).toml=out/$(PAPER_SCATTER))
 PAPER_STATUS := out/paper/status$(PAPER_SUFFIX).tsv
 paper: build
 	@mkdir -p out/paper; [ -s $(PAPER_STATUS) ] || printf 'case\texit\treport\n' > $(PAPER_STATUS)
@@ -104,7 +104,9 @@ paper: build
 	$(MAKE) --no-print-directory -o build paper-report SCALE=$(SCALE)
 
 # Fig. 11 and 12, the table per case and the verdicts (lib/validation/paper.rs) from whatever
-# cases have finished; the others are listed as not yet run.
+# cases have finished; the others are listed as not yet run. Each case read from its chain
+# leaves its record in validation/paper[-cg2]/cases/ (commit it): a case whose chain folder is
+# gone (a new machine) is read from its record while its scene is unchanged.
 paper-report: build
 	$(BIN)/snowdrift-validate paper $(foreach c,$(PAPER_CASES),--case pipelines/$(c)$(PAPER_SUFFIX).toml=out/$(c)$(PAPER_SUFFIX)) $(PAPER_SCATTER_ARG) \
 	  --title "The paper's cases$(if $(PAPER_SUFFIX), in coarse grains (l = 2))" -o validation/paper$(PAPER_SUFFIX)

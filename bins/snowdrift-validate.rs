@@ -199,7 +199,10 @@ fn paper(
     title: &str,
     output: &std::path::Path,
 ) -> Result<(), StageError> {
-    use snowdrift::validation::paper::{paper_rows, write, CaseResult};
+    use snowdrift::validation::{
+        paper::{paper_rows, write, CaseResult},
+        paper_record,
+    };
     let split = |arg: &str| -> Result<(PathBuf, PathBuf), StageError> {
         arg.split_once('=')
             .map(|(a, b)| (PathBuf::from(a), PathBuf::from(b)))
@@ -211,29 +214,70 @@ fn paper(
             })
     };
     let rows = paper_rows(table).map_err(StageError::bad_input)?;
-    let (mut read, mut missing) = (vec![], vec![]);
+    // A case is read from its chain and its record re-written; a case whose chain is not here
+    // is read from its record (kept in git beside the report), if the scene is unchanged.
+    let (mut read, mut missing, mut sources) = (vec![], vec![], vec![]);
+    let mut fresh = vec![];
     for arg in cases {
         let (scene, out) = split(arg)?;
         match CaseResult::read(&scene, &out) {
-            Ok(c) => read.push(c),
-            Err(e) => missing.push(format!("{}: {e}", scene.display())),
+            Ok(c) => {
+                fresh.push((read.len(), scene.clone(), out.clone()));
+                read.push(c);
+            }
+            Err(e) => match paper_record::load(&scene, output) {
+                Ok(r) if !r.case.x_over_h.is_empty() => {
+                    sources.push(r.provenance);
+                    read.push(r.case);
+                }
+                Ok(_) => missing.push(format!(
+                    "{}: {e}; its record holds no profile",
+                    scene.display()
+                )),
+                Err(re) => missing.push(format!("{}: {e}; {re}", scene.display())),
+            },
         }
     }
+    let first = read.iter().find(|c| c.table == 3 && c.case == 1).cloned();
     let scatter = match scatter_case {
         None => None,
         Some(arg) => {
             let (scene, out) = split(arg)?;
-            let second = CaseResult::read(&scene, &out).map_err(StageError::bad_input)?;
-            let first = read
-                .iter()
-                .find(|c| c.table == 3 && c.case == 1)
+            let first = first
+                .as_ref()
                 .ok_or_else(|| StageError::bad_input("--scatter-case needs Case 1 among --case"))?;
-            second.shape_difference(first).map(|d| d.0)
+            match CaseResult::read(&scene, &out) {
+                Ok(second) => {
+                    let d = second.shape_difference(first);
+                    let p =
+                        paper_record::save(&second, d, &scene, &out.display().to_string(), output)
+                            .map_err(StageError::bad_input)?;
+                    println!("wrote {}", p.display());
+                    d.map(|d| d.0)
+                }
+                Err(e) => {
+                    let r = paper_record::load(&scene, output).map_err(|re| {
+                        StageError::bad_input(format!("--scatter-case {arg}: {e}; {re}"))
+                    })?;
+                    sources.push(r.provenance.clone());
+                    r.case.shape_difference(first).or(r.vs_case1).map(|d| d.0)
+                }
+            }
         }
     };
-    let r = write(&read, &rows, scatter, &missing, title, output).map_err(StageError::bad_input)?;
+    let r = write(&read, &rows, scatter, &missing, &sources, title, output)
+        .map_err(StageError::bad_input)?;
     for f in &r.files {
         println!("wrote {}", f.display());
+    }
+    for (k, scene, out) in fresh {
+        let d = first
+            .as_ref()
+            .filter(|f| f.name != read[k].name)
+            .and_then(|f| read[k].shape_difference(f));
+        let p = paper_record::save(&read[k], d, &scene, &out.display().to_string(), output)
+            .map_err(StageError::bad_input)?;
+        println!("wrote {}", p.display());
     }
     for m in &missing {
         eprintln!("snowdrift-validate paper: not yet: {m}");

@@ -74,6 +74,7 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
         &rows,
         Some(0.05),
         &["Case 3: still running".into()],
+        &[],
         "Test",
         &out,
     )
@@ -115,7 +116,7 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
         assert!(out.join(f).exists(), "{f}");
     }
     // Without Case 1 there is no report.
-    let e = write(&cases[1..], &rows, None, &[], "Test", &out)
+    let e = write(&cases[1..], &rows, None, &[], &[], "Test", &out)
         .err()
         .unwrap();
     assert!(e.contains("needs Case 1"), "{e}");
@@ -123,4 +124,115 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
     // (at x/H 2.45).
     assert!((cases[0].slope_to(2.5) - 0.2 / 0.99).abs() < 1e-9);
     let _: Vec<PathBuf> = r.files;
+}
+
+/// `snowdrift-validate paper` keeps a record of every case it read from a chain, and re-makes
+/// the same report from the records when the chains are gone; a record whose scene changed
+/// since is refused with the two hashes.
+#[test]
+fn the_paper_report_is_remade_from_its_records_when_the_chains_are_gone() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("snowdrift-paper-rec-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let rise = |x: f64| if x < 2.5 { 0.5 + 0.5 * x / 2.5 } else { 0.7 };
+    let dip = |x: f64| if x < 2.5 { 0.4 + 0.6 * x / 2.5 } else { 0.6 };
+    // The scenes are copied, so that one can be changed after its record is written.
+    let scenes = dir.join("pipelines");
+    std::fs::create_dir_all(&scenes).unwrap();
+    for n in [
+        "tsuchiya2002-cg2",
+        "zhao2016-case2-cg2",
+        "tsuchiya2002-seed2-cg2",
+    ] {
+        std::fs::copy(
+            root().join(format!("pipelines/{n}.toml")),
+            scenes.join(format!("{n}.toml")),
+        )
+        .unwrap();
+    }
+    chain(&dir.join("c1"), rise, 0.1, (28_000.0, 27_000.0), 2.0);
+    chain(&dir.join("c2"), dip, 0.07, (14_000.0, 17_000.0), 1.5);
+    let wavy = move |x: f64| rise(x) + 0.03 * (7.0 * x).sin();
+    chain(&dir.join("s2"), wavy, 0.11, (28_000.0, 27_500.0), 2.0);
+    let report = dir.join("report");
+    let run = || {
+        let o = Command::new(env!("CARGO_BIN_EXE_snowdrift-validate"))
+            .current_dir(root())
+            .arg("paper")
+            .arg("--case")
+            .arg(format!(
+                "{}={}",
+                scenes.join("tsuchiya2002-cg2.toml").display(),
+                dir.join("c1").display()
+            ))
+            .arg("--case")
+            .arg(format!(
+                "{}={}",
+                scenes.join("zhao2016-case2-cg2.toml").display(),
+                dir.join("c2").display()
+            ))
+            .arg("--scatter-case")
+            .arg(format!(
+                "{}={}",
+                scenes.join("tsuchiya2002-seed2-cg2.toml").display(),
+                dir.join("s2").display()
+            ))
+            .arg("-o")
+            .arg(&report)
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+            std::fs::read_to_string(report.join("report.md")).unwrap_or_default(),
+        )
+    };
+    let (code, err, first) = run();
+    assert_eq!(code, Some(0), "{err}");
+    for n in [
+        "tsuchiya2002-cg2",
+        "zhao2016-case2-cg2",
+        "tsuchiya2002-seed2-cg2",
+    ] {
+        assert!(report.join(format!("cases/{n}.json")).exists(), "{n}");
+    }
+    assert!(!first.contains("read from their records"), "{first}");
+    // The chains are gone: the same table and verdicts, from the records, and the report says so.
+    for c in ["c1", "c2", "s2"] {
+        std::fs::remove_dir_all(dir.join(c)).unwrap();
+    }
+    let (code, err, second) = run();
+    assert_eq!(code, Some(0), "{err}");
+    let table = |md: &str| -> String {
+        md.lines()
+            .take_while(|l| !l.starts_with("## Cases read"))
+            .filter(|l| l.starts_with("| Case") || l.starts_with("- Case"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert!(table(&first).contains("| Case 2 |"), "{first}");
+    assert_eq!(table(&first), table(&second));
+    // The scatter (seed 2 against Case 1) came through its record as well.
+    assert!(!first.contains("twice the 0.000"), "{first}");
+    assert!(
+        second.contains("## Cases read from their records"),
+        "{second}"
+    );
+    assert!(second.contains("Case 2: from its record"), "{second}");
+    // Case 2's scene changes: its record no longer stands for it.
+    let p = scenes.join("zhao2016-case2-cg2.toml");
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(
+        &p,
+        text.replace("[scene]", "[scene]\nname = \"changed\"")
+            .replacen("\nname = \"zhao2016-case2-cg2\"", "", 1),
+    )
+    .unwrap();
+    let (code, err, third) = run();
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!third.contains("| Case 2 |"), "{third}");
+    assert!(
+        err.contains("the scene changed, run the case again"),
+        "{err}"
+    );
 }

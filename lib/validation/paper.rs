@@ -111,8 +111,9 @@ fn columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, String> {
 }
 
 impl CaseResult {
-    /// Read the chain of `scene` from `out` (`profile/`, `run/diagnostics.csv`).
-    pub fn read(scene_path: &Path, out: &Path) -> Result<Self, String> {
+    /// The case of the scene at `scene_path`, with what the scene says (its table and case,
+    /// input mode, initial depth and inflow) and nothing measured yet.
+    pub fn of_scene(scene_path: &Path) -> Result<Self, String> {
         let scene = Scene::load(scene_path).map_err(|e| e.to_string())?.scene;
         let name = scene_path
             .file_stem()
@@ -120,6 +121,33 @@ impl CaseResult {
             .unwrap_or_default();
         let (table, case, label) = paper_case(&name)
             .ok_or_else(|| format!("{}: not one of the paper's cases", scene_path.display()))?;
+        let mode = scene.couple.input_mode;
+        Ok(CaseResult {
+            name,
+            label: label.into(),
+            table,
+            case,
+            input_mode: mode,
+            h0_m: scene.settle.initial_depth_m,
+            inflow_per_s: if mode == 1 {
+                0.0
+            } else {
+                scene.couple.inflow_rate_per_s * TABLE3_SPAN_M / scene.geometry.span_m
+            },
+            t_end_s: f64::NAN,
+            t_stable_s: None,
+            x_over_h: vec![],
+            s_over_smax: vec![],
+            n0: f64::NAN,
+            n_c: f64::NAN,
+            mean_ke_j: f64::NAN,
+        })
+    }
+
+    /// Read the chain of `scene` from `out` (`profile/`, `run/diagnostics.csv`).
+    pub fn read(scene_path: &Path, out: &Path) -> Result<Self, String> {
+        let mut c = Self::of_scene(scene_path)?;
+        let scene = Scene::load(scene_path).map_err(|e| e.to_string())?.scene;
         let csv = out.join("profile/profile.csv");
         if !csv.exists() {
             // A coupled run that ended without a profile: say what it left on the roof.
@@ -148,7 +176,7 @@ impl CaseResult {
         if !(smax > 0.0) {
             return Err(format!("{}: no snow on the roof", csv.display()));
         }
-        let t_stable_s = read_json(&out.join("profile/metrics.json"))?
+        c.t_stable_s = read_json(&out.join("profile/metrics.json"))?
             .pointer("/stable/t_stable_s")
             .and_then(|v| v.as_f64());
         let dpath = out.join("run/diagnostics.csv");
@@ -161,27 +189,13 @@ impl CaseResult {
         }
         let l = scene.dem.coarse_grain_factor;
         let per_slab = l * l * l * TABLE3_SPAN_M / scene.geometry.span_m;
-        let mode = scene.couple.input_mode;
-        Ok(CaseResult {
-            name,
-            label: label.into(),
-            table,
-            case,
-            input_mode: mode,
-            h0_m: scene.settle.initial_depth_m,
-            inflow_per_s: if mode == 1 {
-                0.0
-            } else {
-                scene.couple.inflow_rate_per_s * TABLE3_SPAN_M / scene.geometry.span_m
-            },
-            t_end_s: t[t.len() - 1],
-            t_stable_s,
-            x_over_h,
-            s_over_smax: s.iter().map(|v| v / smax).collect(),
-            n0: on_roof[0] * per_slab,
-            n_c: on_roof[on_roof.len() - 1] * per_slab,
-            mean_ke_j: window_mean(&t, &ke, KE_WINDOW_FRACTION).unwrap_or(f64::NAN),
-        })
+        c.t_end_s = t[t.len() - 1];
+        c.x_over_h = x_over_h;
+        c.s_over_smax = s.iter().map(|v| v / smax).collect();
+        c.n0 = on_roof[0] * per_slab;
+        c.n_c = on_roof[on_roof.len() - 1] * per_slab;
+        c.mean_ke_j = window_mean(&t, &ke, KE_WINDOW_FRACTION).unwrap_or(f64::NAN);
+        Ok(c)
     }
 
     /// Least-squares slope of s/s_max over x/H in [0, `to`] [1/H] (Fig. 12's gradient).
@@ -263,12 +277,14 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 }
 
 /// Write report.md, cases.csv, fig11 and fig12 into `out`. `cases` must hold Case 1;
-/// `scatter` is the s/s_max L2 between two realisations of Case 1, if measured.
+/// `scatter` is the s/s_max L2 between two realisations of Case 1, if measured; `sources` says
+/// where the figures of cases not read from their chain came from (their records).
 pub fn write(
     cases: &[CaseResult],
     rows: &[PaperRow],
     scatter: Option<f64>,
     missing: &[String],
+    sources: &[String],
     title: &str,
     out: &Path,
 ) -> Result<PaperReport, String> {
@@ -414,6 +430,15 @@ pub fn write(
     md.push_str("\n## Verdicts\n\n");
     md.push_str(&verdicts.join("\n"));
     md.push('\n');
+    if !sources.is_empty() {
+        md.push_str(
+            "\n## Cases read from their records\n\nTheir chains' folders are not on this machine; \
+             the figures are those the report read when the record was written.\n\n",
+        );
+        for s in sources {
+            md.push_str(&format!("- {s}\n"));
+        }
+    }
     if !missing.is_empty() {
         md.push_str("\n## Not in this report yet\n\n");
         for m in missing {

@@ -167,6 +167,7 @@ fn build(prm: &Value, bed: &Bed, cohesion: bool) -> World {
             .and_then(|s| s.parse().ok())
             .unwrap_or(0.3e-3),
         skin_horizon_steps: 0,
+        partial_rebuild_share: 0.0,
         contact: ContactModelSpec::from_names(
             "hertz_mindlin",
             if cohesion { "linear_area" } else { "none" },

@@ -241,7 +241,15 @@ fn replay(args: &[String]) {
     {
         run.world.config.skin_horizon_steps = h;
     }
+    // DEM_PARTIAL_SHARE: another share for partial list rebuilds (a cost setting, 0: all full).
+    if let Some(x) = std::env::var("DEM_PARTIAL_SHARE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        run.world.config.partial_rebuild_share = x;
+    }
     let n = run.world.particles.len();
+    let p0 = run.world.partial_neighbour_rebuilds();
     let (t0, c0, r0) = (
         Instant::now(),
         cpu_seconds(),
@@ -255,11 +263,12 @@ fn replay(args: &[String]) {
     let (pp, pw) = run.world.contact_counts();
     let dem_steps = steps * ls.scene.couple.dem_steps_per_cfd_step as u64;
     println!(
-        "{n} grains, {steps} CFD steps ({dem_steps} DEM steps) on {} threads: {wall:.2} s wall, {cpu:.2} s CPU; DEM {:.2} s = {:.2} ms per DEM step; rebuilds {}; pairs listed {:.2} per grain, touching {:.2} per grain (+ {pw} wall contacts)",
+        "{n} grains, {steps} CFD steps ({dem_steps} DEM steps) on {} threads: {wall:.2} s wall, {cpu:.2} s CPU; DEM {:.2} s = {:.2} ms per DEM step; rebuilds {} ({} partial); pairs listed {:.2} per grain, touching {:.2} per grain (+ {pw} wall contacts)",
         rayon::current_num_threads(),
         run.timings.dem_s,
         run.timings.dem_s / dem_steps as f64 * 1e3,
         run.world.neighbour_rebuilds() - r0,
+        run.world.partial_neighbour_rebuilds() - p0,
         run.world.n_pairs() as f64 / n as f64,
         pp as f64 / n as f64,
     );

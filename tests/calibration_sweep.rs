@@ -287,6 +287,7 @@ fn write_bed(path: &Path, scene: &snowdrift::scene::LoadedScene, stage: Stage) {
             ke_monitor: KeMonitor::new(),
             neighbour_reference: None,
             neighbour_reference_skin: None,
+            neighbour_relisted: 0,
         },
     )
     .unwrap();

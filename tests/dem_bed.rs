@@ -153,8 +153,8 @@ fn export_import_continue_equals_uninterrupted_run() {
 }
 
 /// An export on the step before a rebuild falls due: the drift of the resumed run's first step
-/// takes some grain past half the skin from the reference, so its first rebuild must grid the
-/// current positions, as the uninterrupted run does, not the reference.
+/// takes some grain past half the skin from the reference, so after restoring the list it must
+/// rebuild at the current positions, as the uninterrupted run does.
 #[test]
 fn restart_on_the_step_before_a_rebuild_keeps_order_and_bits() {
     let make = || boxed_bed(1500, 0.04, 0.011, 0.3, ContactModelSpec::default(), 12).unwrap();
@@ -192,10 +192,12 @@ fn restart_on_the_step_before_a_rebuild_keeps_order_and_bits() {
         "array order differs after the restart"
     );
     assert!(fingerprint(&full) == fingerprint(&second));
+    // The resumed run first rebuilds the exporter's list at its listing positions, then makes
+    // the uninterrupted run's own rebuild at the same step.
     assert_eq!(
         first.neighbour_rebuilds() + second.neighbour_rebuilds(),
-        full.neighbour_rebuilds(),
-        "the resumed run's first rebuild is the uninterrupted run's own"
+        full.neighbour_rebuilds() + 1,
+        "the resumed run's rebuilds beyond restoring the list are the uninterrupted run's own"
     );
 }
 

@@ -72,6 +72,7 @@ fn world(mats: MaterialTable, spec: ContactModelSpec, g: f64, dt: f64, ground: b
         },
         skin_m: 3e-4,
         skin_horizon_steps: 0,
+        partial_rebuild_share: 0.0,
         contact: spec,
         blowup: BlowupLimits::default(),
         implicit_damping: true,

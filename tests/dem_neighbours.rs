@@ -3,10 +3,11 @@
 //! run with speed-scaled skins rebuilds less often with the same bits as one with a fixed skin.
 
 use rand::Rng;
-use snowdrift::dem::contact::ContactModelSpec;
 use snowdrift::dem::neighbours::{NeighbourList, WallHistory};
-use snowdrift::dem::settle::boxed_bed;
-use snowdrift::dem::{DemRng, Domain, Particles, World};
+use snowdrift::dem::{DemRng, Domain, Particles};
+
+mod common;
+use common::thrown_bed;
 
 fn pool(n: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
@@ -199,18 +200,8 @@ fn speed_scaled_skins_list_every_touching_pair_until_the_trigger() {
 fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
     // A settled box, then a few grains thrown over it and into it: they collide with the bed
     // and the walls while the list carries wide skins.
-    let make = || boxed_bed(1500, 0.04, 0.011, 0.3, ContactModelSpec::default(), 12).unwrap();
-    let mut base = make();
-    pool(2).install(|| base.run(600).unwrap());
-    let n = base.particles.len();
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| base.particles.pos[b][2].total_cmp(&base.particles.pos[a][2]));
-    for (k, &i) in order.iter().take(40).enumerate() {
-        let s = if k % 2 == 0 { 1.0 } else { -1.0 };
-        base.particles.vel[i] = [1.5 * s, 0.3, -0.6];
-    }
-    base.invalidate();
-    let state = base.export_state();
+    let make = thrown_bed::make;
+    let state = thrown_bed::thrown_state(&pool(2));
     let world = |steps: u32| {
         let mut w = make();
         w.import_state(&state).unwrap();
@@ -248,20 +239,7 @@ fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
     let legacy = resume(None);
     let foreign = resume(Some(vec![1.0; mid.particles.len()]));
 
-    let bits = |w: &World| {
-        let p = &w.particles;
-        let mut v: Vec<(u64, Vec<u64>)> = (0..p.len())
-            .map(|i| {
-                let b = [p.pos[i], p.vel[i], p.omega[i], p.force[i]]
-                    .iter()
-                    .flat_map(|x| x.iter().map(|c| c.to_bits()))
-                    .collect();
-                (p.id[i], b)
-            })
-            .collect();
-        v.sort();
-        v
-    };
+    let bits = thrown_bed::state_bits;
     let (rf, rs) = (fixed.neighbour_rebuilds(), scaled.neighbour_rebuilds());
     let (pp, _) = scaled.contact_counts();
     println!(

@@ -69,6 +69,7 @@ fn grain_rests_on_the_higher_roof_with_the_weight_overlap() {
         },
         skin_m: 3e-4,
         skin_horizon_steps: 0,
+        partial_rebuild_share: 0.0,
         contact: ContactModelSpec {
             cohesion: snowdrift::dem::CohesionKind::None,
             ..Default::default()

@@ -61,6 +61,7 @@ fn free_grains(n_sub: u32, cfd_steps: u64, guard: bool) -> (Vec<f64>, f64, Optio
         },
         skin_m: 3e-4,
         skin_horizon_steps: 0,
+        partial_rebuild_share: 0.0,
         contact: ContactModelSpec::default(),
         blowup: BlowupLimits::default(),
         implicit_damping: false,

@@ -87,6 +87,7 @@ fn write_ckpt(path: &Path, scene: &LoadedScene, e: f64, has_bed: bool, t_end: f6
             ke_monitor: KeMonitor::new(),
             neighbour_reference: None,
             neighbour_reference_skin: None,
+            neighbour_relisted: 0,
         },
     )
     .unwrap();

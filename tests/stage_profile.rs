@@ -116,6 +116,7 @@ fn dem_state(p: Particles, time_s: f64, step: u64) -> DemState {
         ke_monitor: KeMonitor::new(),
         neighbour_reference: None,
         neighbour_reference_skin: None,
+        neighbour_relisted: 0,
     }
 }
 

@@ -110,6 +110,7 @@ fn dem_config(dt_s: f64, d: &DiameterDistribution) -> DemConfig {
         },
         skin_m: 0.1 * d.mean_m,
         skin_horizon_steps: 0,
+        partial_rebuild_share: 0.0,
         contact: ContactModelSpec {
             cohesion: CohesionKind::None,
             ..Default::default()

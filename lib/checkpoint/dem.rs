@@ -115,6 +115,9 @@ pub fn save_dem(w: &CheckpointWriter, s: &DemState) -> Result<()> {
                     "m (per-particle Verlet skin of that rebuild; optional, default the scene's)",
                 )?;
             }
+            if s.neighbour_relisted > 0 {
+                write_attr_u64(&m, "neighbour_relisted", s.neighbour_relisted)?;
+            }
         }
         Ok(())
     })()
@@ -232,6 +235,12 @@ pub fn restore_dem(r: &CheckpointReader) -> Result<DemState> {
                 Some(read_f64(&m, "neighbour_reference_skin")?)
             } else {
                 None
+            },
+            // Optional: absent in checkpoints from before partial rebuilds, and when 0.
+            neighbour_relisted: if m.attr("neighbour_relisted").is_ok() {
+                read_attr_u64(&m, "neighbour_relisted")?
+            } else {
+                0
             },
         })
     })()

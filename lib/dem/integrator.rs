@@ -148,6 +148,10 @@ pub struct DemConfig {
     pub blowup: BlowupLimits,
     /// Point-implicit damping (module doc); false: the dashpots explicit, as LIGGGHTS.
     pub implicit_damping: bool,
+    /// A list rebuild re-lists only the particles past half their skin while the re-listings
+    /// since the last full rebuild stay within this share of the particles; 0: every rebuild
+    /// full (see [`super::neighbours::NeighbourList::partial_share`]).
+    pub partial_rebuild_share: f64,
 }
 
 /// Diagnostics of the last step.
@@ -296,6 +300,10 @@ impl World {
     pub fn neighbour_rebuilds(&self) -> u64 {
         self.nl.rebuilds
     }
+    /// Of [`Self::neighbour_rebuilds`], those that re-listed only the grains past half their skin.
+    pub fn partial_neighbour_rebuilds(&self) -> u64 {
+        self.nl.partial_rebuilds
+    }
     pub fn n_pairs(&self) -> usize {
         self.nl.n_pairs()
     }
@@ -340,15 +348,44 @@ impl World {
         if rebuild {
             // From the configuration at each rebuild: it may be edited between steps.
             self.nl.skin_horizon_s = self.config.skin_horizon_steps as f64 * self.config.dt_s;
-            self.nl.rebuild(
-                &mut self.particles,
-                &mut self.wall_hist,
-                &self.walls,
-                &self.config.domain,
-            )?;
+            self.nl.partial_share = self.config.partial_rebuild_share;
+            // Flagged (particles added, removed or edited, an import): a full rebuild.
+            if self.needs_rebuild || !self.rebuild_partial()? {
+                self.rebuild_full()?;
+                // A list restored from a checkpoint is built at the exporter's listing
+                // positions: grains past half their skin since then are re-listed now, as the
+                // exporting run re-listed them at this step (after any other full rebuild
+                // nothing has moved, and this finds nothing).
+                let moved = self
+                    .nl
+                    .max_displacement2(&self.particles.pos, &self.config.domain);
+                if moved > half_skin * half_skin && !self.rebuild_partial()? {
+                    self.rebuild_full()?;
+                }
+            }
             self.needs_rebuild = false;
         }
         Ok(rebuild)
+    }
+
+    /// Re-list the grains past half their skin; false: a full rebuild must be made instead.
+    fn rebuild_partial(&mut self) -> Result<bool, String> {
+        self.nl.rebuild_partial(
+            &self.particles,
+            &self.wall_hist,
+            &self.walls,
+            &self.config.domain,
+        )
+    }
+
+    /// Re-list every grain, the arrays permuted into cell order.
+    fn rebuild_full(&mut self) -> Result<(), String> {
+        self.nl.rebuild(
+            &mut self.particles,
+            &mut self.wall_hist,
+            &self.walls,
+            &self.config.domain,
+        )
     }
 
     /// Contact forces at the current state; with `kick`, the closing half kick is fused in.

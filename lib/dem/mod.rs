@@ -19,6 +19,7 @@
 //!     domain: Domain { x_min: 0.0, x_max: 31.0, z_min: -0.1, z_max: 10.0, span_m: 0.011 },
 //!     skin_m: 0.3e-3,
 //!     skin_horizon_steps: 32,
+//!     partial_rebuild_share: 0.15,
 //!     contact: ContactModelSpec::from_names("hertz_mindlin", "linear_area", "cdt", false).unwrap(),
 //!     blowup: BlowupLimits::default(),
 //!     implicit_damping: true,

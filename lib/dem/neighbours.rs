@@ -26,6 +26,8 @@ use super::particles::{Particles, PermuteScratch};
 use super::vec3::V3;
 use super::walls::{Domain, Wall};
 
+mod partial;
+
 /// Raw pointer that may be shared across rayon tasks writing disjoint ranges.
 #[derive(Clone, Copy)]
 pub(crate) struct SyncPtr<T>(pub(crate) *mut T);
@@ -137,8 +139,31 @@ pub struct NeighbourList {
     restored_ref: Option<Vec<V3>>,
     /// The skins of that rebuild (None: `skin_m` for all).
     restored_skin: Option<Vec<f64>>,
-    /// Number of rebuilds so far (diagnostic).
+    /// Number of rebuilds so far, full and partial (diagnostic).
     pub rebuilds: u64,
+    /// Of them, the partial ones ([`Self::rebuild_partial`]).
+    pub partial_rebuilds: u64,
+    /// A rebuild re-lists only the particles past half their skin while the particles
+    /// re-listed so since the last full rebuild (each re-listing counted) stay within this
+    /// share of all; 0: every rebuild is full.
+    pub partial_share: f64,
+    /// Re-listings by partial rebuilds since the last full one (checkpointed: it sets when the
+    /// next full rebuild comes, and with it the array order).
+    pub relisted_since_full: u64,
+    /// The count of a checkpoint's run, for the rebuild that restores its list.
+    restored_relisted: u64,
+    /// The grid of the last full rebuild, kept for the partial ones: its geometry, whether it
+    /// is dense, its cell edge [m], the largest radius [m] and the largest skin listed since.
+    grid: Option<KeptGrid>,
+    /// Cell order -> array index of the grid's particles; empty: the identity (the arrays were
+    /// permuted into cell order; a restored list keeps its array order instead).
+    order: Vec<u32>,
+    /// Per particle: re-listed since the last full rebuild, so not in the grid cell of its
+    /// listing position; and the list of them.
+    stale: Vec<bool>,
+    stale_list: Vec<u32>,
+    /// Scratch of the partial rebuild, kept to avoid allocations per rebuild.
+    partial_scratch: partial::Scratch,
     // Cell grid of the last rebuild.
     cell_start: Vec<u32>,
     cell_key: Vec<u64>,
@@ -177,6 +202,16 @@ pub struct Reaction {
     pub damping: [f64; 3],
 }
 
+/// The grid of the last full rebuild, as the partial rebuilds search it.
+#[derive(Clone, Copy, Debug)]
+struct KeptGrid {
+    cells: CellGrid,
+    dense: bool,
+    cell_m: f64,
+    r_max: f64,
+    s_max: f64,
+}
+
 /// Grid geometry of one rebuild.
 #[derive(Clone, Copy, Debug)]
 struct CellGrid {
@@ -203,6 +238,18 @@ impl CellGrid {
     }
 }
 
+/// The skin of a particle moving at `v` when listed: 2 |v| horizon (`two_h`), within
+/// [`base`, `cap`]; a NaN speed gets `base` (the blow-up monitors report it).
+#[inline]
+fn speed_skin(v: V3, two_h: f64, base: f64, cap: f64) -> f64 {
+    let s = two_h * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if s > base {
+        s.min(cap)
+    } else {
+        base
+    }
+}
+
 /// Particles per task of the pair search.
 const SEARCH_CHUNK: usize = 512;
 
@@ -222,6 +269,8 @@ struct PairSearch<'a> {
     cell_start: &'a [u32],
     cell_map: &'a rustc_hash::FxHashMap<u64, (u32, u32)>,
     domain: &'a Domain,
+    /// Cell order -> array index (empty: the identity).
+    order: &'a [u32],
     skin_base: f64,
     /// Cell edge [m] (>= 2 r_max + skin_base) and the largest radius and skin.
     cell_m: f64,
@@ -230,6 +279,16 @@ struct PairSearch<'a> {
 }
 
 impl PairSearch<'_> {
+    /// The array index of the particle at position `s` of the cell order.
+    #[inline(always)]
+    fn at(&self, s: usize) -> usize {
+        if self.order.is_empty() {
+            s
+        } else {
+            self.order[s] as usize
+        }
+    }
+
     /// Particles of the cell `c` (an index range in cell order).
     #[inline(always)]
     fn range(&self, c: usize) -> (usize, usize) {
@@ -267,7 +326,8 @@ impl PairSearch<'_> {
             for kz in iz.saturating_sub(1)..(iz + 2).min(nz) {
                 for &ky in &ys[..nys] {
                     let (cs0, cs1) = self.range(g.index(kx, ky, kz));
-                    for j in cs0..cs1 {
+                    for s in cs0..cs1 {
+                        let j = self.at(s);
                         if self.ids[j] <= id_i || (SKIP_WIDE && self.skins[j] > self.skin_base) {
                             continue;
                         }
@@ -304,7 +364,8 @@ impl PairSearch<'_> {
                 for dy in 0..ny_visit {
                     let ky = (y0 + dy) % ny;
                     let (cs0, cs1) = self.range(g.index(kx, ky, kz));
-                    for j in cs0..cs1 {
+                    for s in cs0..cs1 {
+                        let j = self.at(s);
                         let (id_j, sj) = (self.ids[j], self.skins[j]);
                         if j == i || (sj > self.skin_base && id_j < id_i) {
                             continue;
@@ -362,15 +423,22 @@ impl NeighbourList {
     }
 
     /// After an import: make the next rebuild reproduce the list the exporting run held, built
-    /// at `reference` (its positions at its last rebuild, in the same array order). The arrays
-    /// are already in cell order of those positions, so the rebuild's permutation is the
-    /// identity, and the displacement trigger counts from the same origin: the resumed run
-    /// rebuilds at the same steps, into the same order, as the uninterrupted one. Array order
-    /// matters beyond the DEM: the coupling sums particles into cells in it.
-    /// `skin`: the per-particle skins of that rebuild (None: `skin_m` for all, as a list of
-    /// fixed skin had). `None` drops any reference an earlier import left.
-    pub fn restore_reference(&mut self, reference: Option<Vec<V3>>, skin: Option<Vec<f64>>) {
+    /// at `reference` (each particle's position when it was last listed, in the same array
+    /// order). That rebuild keeps the array order (no permutation) and searches at those
+    /// positions, so it lists the same pairs, and the displacement trigger counts from the same
+    /// origin: the resumed run rebuilds at the same steps, into the same order, as the
+    /// uninterrupted one. Array order matters beyond the DEM: the coupling sums particles into
+    /// cells in it. `skin`: the per-particle skins of those listings (None: `skin_m` for all,
+    /// as a list of fixed skin had); `relisted`: [`Self::relisted_since_full`] of the run.
+    /// `None` drops any reference an earlier import left.
+    pub fn restore_reference(
+        &mut self,
+        reference: Option<Vec<V3>>,
+        skin: Option<Vec<f64>>,
+        relisted: u64,
+    ) {
         self.restored_skin = reference.as_ref().and(skin);
+        self.restored_relisted = if reference.is_some() { relisted } else { 0 };
         self.restored_ref = reference;
     }
 
@@ -378,6 +446,7 @@ impl NeighbourList {
     pub fn forget_reference(&mut self) {
         self.restored_ref = None;
         self.restored_skin = None;
+        self.grid = None;
     }
 
     /// The positions the current list was built at and the skins it was built with (for the
@@ -395,9 +464,11 @@ impl NeighbourList {
     /// Key the histories of touching pairs by particle id (before array indices change, e.g. by
     /// removal); they are attached again at the next rebuild.
     pub fn stash_history(&mut self, ids: &[u64]) {
-        // The arrays are about to change (a removal), so a restored reference no longer applies.
+        // The arrays are about to change (a removal), so a restored reference no longer applies,
+        // nor the grid of the last full rebuild.
         self.restored_ref = None;
         self.restored_skin = None;
+        self.grid = None;
         if self.carry_preloaded {
             return;
         }
@@ -516,23 +587,16 @@ impl NeighbourList {
         // then pass half the span: a contact (r_i + r_j < w / 2, checked below) has one image,
         // and a wide particle's search visits every y cell once when its stencil spans them.
         let skin_cap = (SKIN_CAP * base).min(0.5 * w).max(base);
-        // A reference is used only while it is one: the same particles, skins of the allowed
-        // range, none farther than half its skin from it (a checkpoint from another writer may
-        // carry anything).
-        let half_skin = 0.5 * base;
+        // A reference is used only while it is one: the same particles, finite, skins of the
+        // allowed range (a checkpoint from another writer may carry anything). Particles past
+        // half their skin from it are the caller's to re-list next (`World::ensure_list`), as
+        // the exporting run would have at this step.
         let restored_skin = self.restored_skin.take();
-        let mut at = self.restored_ref.take().filter(|r| {
+        let at = self.restored_ref.take().filter(|r| {
             let skin_ok = restored_skin
                 .as_ref()
                 .is_none_or(|s| s.len() == n && s.iter().all(|&x| x >= base && x <= skin_cap));
-            let mut wt = Vec::new();
-            if let (Some(s), true) = (&restored_skin, skin_ok) {
-                Self::weights_of(base, s, &mut wt);
-            }
-            r.len() == n
-                && skin_ok
-                && r.iter().all(|p| p.iter().all(|c| c.is_finite()))
-                && Self::max_displacement2_from(&parts.pos, r, &wt, domain) <= half_skin * half_skin
+            r.len() == n && skin_ok && r.iter().all(|p| p.iter().all(|c| c.is_finite()))
         });
         // 1. Keep the histories of touching pairs: by id after a removal or an import, else in
         // the list's own order, found again through the permutation.
@@ -555,6 +619,7 @@ impl NeighbourList {
             self.ref_pos.clear();
             self.skin.clear();
             self.disp_weight.clear();
+            self.grid = None;
             return Ok(());
         }
 
@@ -645,14 +710,18 @@ impl NeighbourList {
                 s = e;
             }
         }
-        parts.permute(&self.perm, &mut self.scratch);
-        wh.permute(&self.perm, &mut self.scratch_wh, &mut self.scratch_wt);
-        if let Some(a) = at.as_mut() {
-            self.scratch.v3.clear();
-            self.scratch
-                .v3
-                .extend(self.perm.iter().map(|&k| a[k as usize]));
-            a.copy_from_slice(&self.scratch.v3);
+        // A restored list keeps the array order of the run it came from (its particles were
+        // listed at different times, so their listing positions are not in cell order): the
+        // search reads the cells through `order`. Otherwise the particles move into cell order.
+        self.order.clear();
+        if at.is_some() {
+            self.order.extend_from_slice(&self.perm);
+            for (k, p) in self.perm.iter_mut().enumerate() {
+                *p = k as u32;
+            }
+        } else {
+            parts.permute(&self.perm, &mut self.scratch);
+            wh.permute(&self.perm, &mut self.scratch_wh, &mut self.scratch_wt);
         }
 
         // 3b. Each particle's skin, in the new order: the restored ones with a reference, else
@@ -660,17 +729,15 @@ impl NeighbourList {
         // monitors report them).
         self.skin.clear();
         match (&at, &restored_skin) {
-            (Some(_), Some(rs)) => self.skin.extend(self.perm.iter().map(|&k| rs[k as usize])),
+            (Some(_), Some(rs)) => self.skin.extend_from_slice(rs),
             (None, _) if self.skin_horizon_s > 0.0 => {
                 let two_h = 2.0 * self.skin_horizon_s;
-                self.skin.extend(parts.vel.iter().map(|v| {
-                    let s = two_h * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-                    if s > base {
-                        s.min(skin_cap)
-                    } else {
-                        base
-                    }
-                }));
+                self.skin.extend(
+                    parts
+                        .vel
+                        .iter()
+                        .map(|&v| speed_skin(v, two_h, base, skin_cap)),
+                );
             }
             _ => self.skin.resize(n, base),
         }
@@ -693,6 +760,7 @@ impl NeighbourList {
             cell_start: &self.cell_start,
             cell_map: &self.cell_map,
             domain,
+            order: &self.order,
             skin_base: base,
             cell_m: cs,
             r_max,
@@ -842,6 +910,53 @@ impl NeighbourList {
         }
 
         // 6. The b side per particle, sorted by owner id.
+        self.index_b_side(ids);
+
+        // 7. Walls within reach until the next rebuild: a particle moves at most half its skin
+        // before it, so a full skin of margin is safe; a wall touched now is always kept.
+        let nw = wh.n_walls;
+        let skins = &self.skin;
+        self.wall_reach.clear();
+        self.wall_reach.resize(n, 0);
+        self.wall_reach
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, m)| {
+                let mut bits = 0u64;
+                for (q, wall) in walls.iter().enumerate() {
+                    if q >= 64 {
+                        break;
+                    }
+                    if wall.may_touch(pos[i], rad[i] + skins[i]) || wh.touching[i * nw + q] {
+                        bits |= 1 << q;
+                    }
+                }
+                *m = bits;
+            });
+
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(pos);
+        Self::weights_of(base, &self.skin, &mut self.disp_weight);
+        self.grid = Some(KeptGrid {
+            cells: grid,
+            dense,
+            cell_m: cs,
+            r_max,
+            s_max,
+        });
+        self.stale.clear();
+        self.stale.resize(n, false);
+        self.stale_list.clear();
+        self.relisted_since_full = std::mem::take(&mut self.restored_relisted);
+        Ok(())
+    }
+
+    /// The b side of the pairs: per particle, the pairs where it is b, sorted by owner id,
+    /// and each pair's slot in that order.
+    fn index_b_side(&mut self, ids: &[u64]) {
+        let n = self.own_start.len() - 1;
+        let np = self.pair_b.len();
         self.b_start.clear();
         self.b_start.resize(n + 1, 0);
         for &b in &self.pair_b {
@@ -875,33 +990,5 @@ impl NeighbourList {
         for (s, &k) in self.b_pairs.iter().enumerate() {
             self.b_slot[k as usize] = s as u32;
         }
-
-        // 7. Walls within reach until the next rebuild: a particle moves at most half its skin
-        // before it, so a full skin of margin is safe; a wall touched now is always kept.
-        let nw = wh.n_walls;
-        let skins = &self.skin;
-        self.wall_reach.clear();
-        self.wall_reach.resize(n, 0);
-        self.wall_reach
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(1024)
-            .for_each(|(i, m)| {
-                let mut bits = 0u64;
-                for (q, wall) in walls.iter().enumerate() {
-                    if q >= 64 {
-                        break;
-                    }
-                    if wall.may_touch(pos[i], rad[i] + skins[i]) || wh.touching[i * nw + q] {
-                        bits |= 1 << q;
-                    }
-                }
-                *m = bits;
-            });
-
-        self.ref_pos.clear();
-        self.ref_pos.extend_from_slice(pos);
-        Self::weights_of(base, &self.skin, &mut self.disp_weight);
-        Ok(())
     }
 }

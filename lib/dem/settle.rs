@@ -310,6 +310,7 @@ pub fn boxed_bed(
         },
         skin_m: 0.1 * d.mean_m,
         skin_horizon_steps: 0,
+        partial_rebuild_share: 0.0,
         contact,
         blowup: BlowupLimits::default(),
         // The stages' default scheme; benches compare the explicit one by editing the config.

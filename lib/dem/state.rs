@@ -55,6 +55,9 @@ pub struct DemState {
     pub neighbour_reference: Option<Vec<V3>>,
     /// The per-particle skins of that rebuild [m] (None: the configured skin for all).
     pub neighbour_reference_skin: Option<Vec<f64>>,
+    /// Re-listings by partial rebuilds since the last full one (sets when the next full rebuild
+    /// comes; 0 in checkpoints from before partial rebuilds).
+    pub neighbour_relisted: u64,
 }
 
 impl World {
@@ -110,6 +113,7 @@ impl World {
             ke_monitor: self.ke,
             neighbour_reference: reference.map(|(r, _)| r.to_vec()),
             neighbour_reference_skin: reference.and_then(|(_, s)| s).map(<[f64]>::to_vec),
+            neighbour_relisted: self.nl.relisted_since_full,
         }
     }
 
@@ -250,6 +254,7 @@ impl World {
         self.nl.restore_reference(
             s.neighbour_reference.clone(),
             s.neighbour_reference_skin.clone(),
+            s.neighbour_relisted,
         );
         self.rng = super::rng::DemRng::import(&s.rng);
         self.step = s.step;

@@ -259,6 +259,18 @@ pub struct Dem {
         skip_serializing_if = "d::is_default_skin_horizon"
     )]
     pub skin_horizon_steps: u32,
+    /// Share of the grains [-] that list rebuilds may re-list one by one (only those past half
+    /// their skin) before a full rebuild, which also restores the cell order the kernel's
+    /// memory access relies on; each re-listing counts. Default 0.15. 0: every rebuild full.
+    /// A cost setting, like the skin horizon: the list after a partial rebuild is the one a
+    /// full search of the same listing positions gives, so the DEM keeps its bits; only sums
+    /// in array order (the coupling's cell sums) move at round-off with the schedule. Left out
+    /// of the written scene at the default, so fingerprints of older scenes are unchanged.
+    #[serde(
+        default = "d::partial_rebuild_share",
+        skip_serializing_if = "d::is_default_partial_rebuild_share"
+    )]
+    pub partial_rebuild_share: f64,
     /// Coarse-graining factor l [-], >= 1: each simulated grain is a parcel of diameter l d
     /// standing for l^3 real grains of diameter d (`crate::dem::coarse_grain` states the scaling
     /// of the contact, cohesion and drag laws). Default 1: every grain simulated. Left out of the
@@ -455,6 +467,12 @@ pub(crate) mod d {
     }
     pub fn is_default_skin_horizon(n: &u32) -> bool {
         *n == skin_horizon_steps()
+    }
+    pub fn partial_rebuild_share() -> f64 {
+        0.15
+    }
+    pub fn is_default_partial_rebuild_share(x: &f64) -> bool {
+        *x == partial_rebuild_share()
     }
     pub fn is_unit_factor(l: &f64) -> bool {
         *l == 1.0

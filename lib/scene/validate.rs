@@ -259,6 +259,12 @@ fn rules_of(s: &Scene, c: &Checker) -> Result<(), SceneError> {
         dm.skin_horizon_steps <= 100_000,
         "must lie in 0..=100000 DEM steps",
     )?;
+    c.range(
+        "dem.partial_rebuild_share",
+        dm.partial_rebuild_share,
+        (0.0..=1.0).contains(&dm.partial_rebuild_share),
+        "must lie in [0, 1] (0: every neighbour-list rebuild full)",
+    )?;
 
     let st = &s.settle;
     bed_depth_rules(s, c)?;

@@ -400,6 +400,7 @@ pub fn empty_world(
         },
         skin_m: s.dem.skin_fraction * diameters(s).mean_m,
         skin_horizon_steps: s.dem.skin_horizon_steps,
+        partial_rebuild_share: s.dem.partial_rebuild_share,
         contact,
         blowup: blowup_limits(s, dt),
         implicit_damping: s.dem.damping == "implicit",

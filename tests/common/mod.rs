@@ -6,6 +6,7 @@
 pub mod dem_scene;
 pub mod fall;
 pub mod stages;
+pub mod thrown_bed;
 
 use snowdrift::mesh::Grid;
 
@@ -125,6 +126,7 @@ pub fn free_dem(
         },
         skin_m: 3e-4,
         skin_horizon_steps: 0,
+        partial_rebuild_share: 0.0,
         contact,
         blowup,
         implicit_damping,

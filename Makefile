@@ -162,6 +162,9 @@ $(OUT)/profile/metrics.json: $(OUT)/run/done $(OUT)/keys/profile $(BIN)/snowdrif
 # order-only prerequisites: relinking does not restart a finished sweep (rm -rf $(CAL_OUT) does).
 CAL_PLAN ?= pipelines/calibrate/quick.toml
 CAL_OUT  ?= out/calibrate
+# A folder in git for the runs' records (snowdrift-calibrate record): each finished point
+# leaves one, and a sweep resumed on a new machine runs only the points without. Empty: none.
+CAL_RECORDS ?=
 
 calibrate: build
 	$(BIN)/snowdrift-calibrate sweep --plan $(CAL_PLAN) -o $(CAL_OUT)
@@ -195,12 +198,16 @@ $(CAL_OUT)/%/run/done: $(CAL_OUT)/%/bed.h5 $(CAL_OUT)/%/run/flow0.h5
 	  --bed $< -o $(CAL_OUT)/$*/run --resume auto 2>$(CAL_OUT)/$*/run/stderr.txt; rc=$$?; \
 	  cat $(CAL_OUT)/$*/run/stderr.txt >&2; \
 	  if [ $$rc -eq 3 ]; then mv $(CAL_OUT)/$*/run/stderr.txt $(CAL_OUT)/$*/run/failed; \
-	  elif [ $$rc -ne 0 ]; then exit $$rc; fi
+	  elif [ $$rc -ne 0 ]; then exit $$rc; \
+	  $(if $(CAL_RECORDS),else $(BIN)/snowdrift-calibrate record --scene $(CAL_BASE) --run $(CAL_OUT)/$*/run $(CAL_WINDOW_FLAG) -o $(CAL_RECORDS);) fi
 	@touch $@
 
-$(CAL_OUT)/calibration.toml: $(CAL_POINTS:%=$(CAL_OUT)/%/run/done) | $(BIN)/snowdrift-calibrate
+# With CAL_RECORDS, the points that have a record there are not run again, and the fit reads
+# them from it.
+CAL_TODO = $(if $(CAL_RECORDS),$(foreach p,$(CAL_POINTS),$(if $(wildcard $(CAL_RECORDS)/$(p).json),,$(p))),$(CAL_POINTS))
+$(CAL_OUT)/calibration.toml: $(CAL_TODO:%=$(CAL_OUT)/%/run/done) | $(BIN)/snowdrift-calibrate
 	$(BIN)/snowdrift-calibrate --scene $(CAL_BASE) --runs $(CAL_POINTS:%=$(CAL_OUT)/%/run) \
-	  --target-rate $(CAL_TARGET_RATE) $(CAL_FIT_FLAGS) -o $(CAL_OUT)
+	  --target-rate $(CAL_TARGET_RATE) $(CAL_FIT_FLAGS) $(if $(CAL_RECORDS),--records $(CAL_RECORDS)) -o $(CAL_OUT)
 
 # The same files as job arrays, one per stage; the mode-2 points share the base bed (prelude).
 calibrate-slurm:

@@ -8,7 +8,9 @@ use snowdrift::calibration::rebase::rebase;
 use snowdrift::calibration::sweep::SweepPlan;
 use snowdrift::cli::{finish, init_threads, StageError};
 use snowdrift::scene::Scene;
-use snowdrift::stages::calibrate::{run, CalibrateOptions, DEFAULT_WINDOW_FRACTION};
+use snowdrift::stages::calibrate::{
+    read_run, record, run, CalibrateOptions, DEFAULT_WINDOW_FRACTION,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -60,6 +62,10 @@ struct Args {
     /// Validate the scene and the runs, print the figures, write nothing.
     #[arg(long)]
     dry_run: bool,
+    /// Folder of run records (kept in git): each run read from its checkpoint leaves
+    /// <records>/<run>.json there, and a run whose folder holds no checkpoint is read from it.
+    #[arg(long)]
+    records: Option<PathBuf>,
     /// Print nothing but errors.
     #[arg(long)]
     quiet: bool,
@@ -70,6 +76,21 @@ struct Args {
 
 #[derive(Subcommand, Debug)]
 enum Cmd {
+    /// Write the record of one finished run (what the fit reads of it) into a records folder,
+    /// so that the sweep's point need not run again on another machine.
+    Record {
+        /// The scene being calibrated (the sweep's base).
+        #[arg(long)]
+        scene: PathBuf,
+        /// The run directory.
+        #[arg(long)]
+        run: PathBuf,
+        #[arg(long, default_value_t = DEFAULT_WINDOW_FRACTION)]
+        window_fraction: f64,
+        /// The records folder.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Check a sweep plan (pipelines/calibrate/*.toml) and write <out>/points.mk,
     /// <out>/base/scene.toml and <out>/<point>/scene.toml; unchanged files are left alone.
     Sweep {
@@ -137,6 +158,16 @@ fn main() -> ExitCode {
             output,
             dry_run,
         }) => sweep(plan, output, dry_run),
+        Some(Cmd::Record {
+            scene,
+            run: dir,
+            window_fraction,
+            output,
+        }) => Scene::load(&scene)
+            .map_err(StageError::from)
+            .and_then(|s| read_run(&dir, &s, window_fraction))
+            .and_then(|r| record::save(&r, window_fraction, &output))
+            .map(|p| println!("wrote {}", p.display())),
         Some(Cmd::Rebase {
             from,
             scene,
@@ -157,6 +188,7 @@ fn main() -> ExitCode {
                 storm: (a.storm_depth_m, a.storm_hours),
                 quiet: a.quiet,
                 dry_run: a.dry_run,
+                records: a.records,
             })
             .map(|_| ())
         }),

@@ -433,3 +433,64 @@ fn stage_calibrate_states_the_storm_hours_of_each_run() {
         "{err}"
     );
 }
+
+/// With --records, every run read from its checkpoint leaves a record; once the run folders
+/// are gone the fit reads the records and writes the same calibration; a record of another
+/// averaging window is refused with exit 2, naming the file and the key. `record` writes one
+/// run's record alone (what `make calibrate CAL_RECORDS=...` does after each point).
+#[test]
+fn stage_calibrate_reads_runs_from_their_records_when_their_folders_are_gone() {
+    let d = tmpdir("records");
+    let runs = make_runs(&d);
+    let rec = d.join("records");
+    let out1 = d.join("out1");
+    let rec_arg = ["--records", rec.to_str().unwrap(), "--target-rate", "10000"];
+    let (code, _, err) = run(&args(&quick_path(), &runs, &out1, &rec_arg));
+    assert_eq!(code, 0, "{err}");
+    for k in 1..=RUNS.len() {
+        assert!(rec.join(format!("run{k}.json")).exists(), "run{k}");
+    }
+    let first = std::fs::read_to_string(out1.join("calibration.toml")).unwrap();
+    // The folders go, but for the last run's, which is read again from its checkpoint.
+    let last = runs.last().unwrap();
+    let rec_last = std::fs::read_to_string(rec.join(format!("run{}.json", RUNS.len()))).unwrap();
+    for r in &runs[..runs.len() - 1] {
+        std::fs::remove_dir_all(r).unwrap();
+    }
+    std::fs::remove_file(rec.join(format!("run{}.json", RUNS.len()))).unwrap();
+    let (code, _, err) = run(&[
+        "record".to_string(),
+        "--scene".into(),
+        quick_path().display().to_string(),
+        "--run".into(),
+        last.display().to_string(),
+        "-o".into(),
+        rec.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let again = std::fs::read_to_string(rec.join(format!("run{}.json", RUNS.len()))).unwrap();
+    let body = |t: &str| -> String {
+        t.lines()
+            .filter(|l| !l.contains("\"written\"") && !l.contains("\"producer\""))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(&rec_last), body(&again));
+    let out2 = d.join("out2");
+    let (code, _, err) = run(&args(&quick_path(), &runs, &out2, &rec_arg));
+    assert_eq!(code, 0, "{err}");
+    let second = std::fs::read_to_string(out2.join("calibration.toml")).unwrap();
+    assert_eq!(first, second, "the fit from the records differs");
+    // Another window: the records of the gone runs are refused.
+    let (code, _, err) = run(&args(
+        &quick_path(),
+        &runs,
+        &d.join("out3"),
+        &[&rec_arg[..], &["--window-fraction", "0.3"]].concat(),
+    ));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("run1.json") && err.contains("window_fraction = 0.5"),
+        "{err}"
+    );
+}

@@ -414,13 +414,16 @@ impl SweepPlan {
             short(self.spec.target_rate_per_s)
         );
         let mut flags = String::new();
+        let mut window = String::new();
         if let Some(r) = &self.spec.target_run {
             flags.push_str(&format!(" --target-run {r}"));
         }
         if let Some(w) = self.spec.window_fraction {
-            flags.push_str(&format!(" --window-fraction {}", short(w)));
+            window = format!(" --window-fraction {}", short(w));
+            flags.push_str(&window);
         }
         s.push_str(&format!("CAL_FIT_FLAGS :={flags}\n"));
+        s.push_str(&format!("CAL_WINDOW_FLAG :={window}\n"));
         s
     }
 

@@ -27,6 +27,7 @@ use crate::scene::{LoadedScene, Scene};
 use std::path::{Path, PathBuf};
 
 mod print;
+pub mod record;
 mod runs;
 
 pub use crate::diagnostics::window_mean;
@@ -56,6 +57,9 @@ pub struct CalibrateOptions {
     pub storm: (Option<f64>, Option<f64>),
     pub quiet: bool,
     pub dry_run: bool,
+    /// Folder of run records (`record.rs`): a run read from its checkpoint leaves its record
+    /// there; a run whose folder holds no checkpoint is read from its record.
+    pub records: Option<PathBuf>,
 }
 
 /// The storm of `--storm-depth-m` and `--storm-hours`, both or neither.
@@ -149,7 +153,20 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
             failed.push(f);
             continue;
         }
-        let r = read_run(d, &scene, o.window_fraction)?;
+        let name = run_name(d);
+        let has_ckpt = d.is_dir() && crate::checkpoint::latest_in(d, "ckpt").is_some();
+        let r = match &o.records {
+            Some(rec) if !has_ckpt && record::record_path(rec, &name).exists() => {
+                record::load(rec, &name, &scene, o.window_fraction)?
+            }
+            _ => {
+                let r = read_run(d, &scene, o.window_fraction)?;
+                if let (Some(rec), false) = (&o.records, o.dry_run) {
+                    record::save(&r, o.window_fraction, rec)?;
+                }
+                r
+            }
+        };
         if let Some(prev) = runs.iter().find(|p: &&RunSummary| p.name == r.name) {
             return Err(bad(
                 d,

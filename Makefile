@@ -77,6 +77,8 @@ REPORT   ?= $(if $(filter pipelines/tsuchiya2002.toml,$(SCENE)),validation,$(if 
 
 # The paper's cases (Table 3 Cases 1-4, Table 4; issue 26): one validate chain each, cheapest
 # first, so an interrupted set resumes where it stopped. SCALE=cg2 runs the coarse-grained twins.
+# A case with a record (validation/paper[-cg2]/cases/, its scene unchanged) and no chain folder
+# is not run again: the report reads it from the record.
 # A case that fails does not stop the set: out/paper/status[-cg2].tsv lists each case's make
 # exit (0 every criterion passed; 2 a criterion or a stage failed: its report and the log say
 # which) and its report.
@@ -97,6 +99,8 @@ paper: build
 	@for c in $(PAPER_CASES) tsuchiya2002-seed2; do \
 	  n=$$c$(PAPER_SUFFIX); \
 	  if [ $$c = tsuchiya2002 ]; then r=$(if $(PAPER_SUFFIX),validation/case1-cg2,validation); else r=validation/paper/$$n; fi; \
+	  if [ ! -d out/$$n ] && $(BIN)/snowdrift-validate recorded --scene pipelines/$$n.toml -o validation/paper$(PAPER_SUFFIX) >/dev/null 2>&1; then \
+	    echo "$$n: recorded in validation/paper$(PAPER_SUFFIX)/cases/, not run again (delete its record to run it)"; continue; fi; \
 	  $(MAKE) --no-print-directory -o build validate SCENE=pipelines/$$n.toml REPORT=$$r; rc=$$?; \
 	  grep -v "^$$n	" $(PAPER_STATUS) > $(PAPER_STATUS).new; \
 	  printf '%s\t%s\t%s\n' $$n $$rc $$r >> $(PAPER_STATUS).new; mv $(PAPER_STATUS).new $(PAPER_STATUS); \

@@ -57,6 +57,15 @@ enum What {
         #[arg(long)]
         profile: PathBuf,
     },
+    /// Exit 0 if the paper report in `output` holds a record of the scene's case made with the
+    /// scene as it is now (`make paper` then does not run the case again), 1 if not (why, on
+    /// stderr).
+    Recorded {
+        #[arg(long)]
+        scene: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Exit 0 if the profile's last snapshots are stable by the criteria, 1 if not yet.
     Stable {
         #[arg(long)]
@@ -174,6 +183,14 @@ fn main() -> ExitCode {
         } => Scene::load(&scene)
             .map_err(StageError::from)
             .and_then(|s| keys_file(&s.scene, &scope, &output)),
+        What::Recorded { scene, output } => {
+            snowdrift::validation::paper_record::load(&scene, &output)
+                .map(|r| println!("{}", r.provenance))
+                .map_err(|e| StageError {
+                    code: 1,
+                    message: e,
+                })
+        }
         What::Stable { criteria, profile } => Criteria::load(&criteria)
             .map_err(StageError::from)
             .and_then(|c| is_stable(&c, &profile))

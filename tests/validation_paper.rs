@@ -235,4 +235,18 @@ fn the_paper_report_is_remade_from_its_records_when_the_chains_are_gone() {
         err.contains("the scene changed, run the case again"),
         "{err}"
     );
+    // `recorded` (what `make paper` asks before running a case): 0 for Case 1, 1 for Case 2.
+    let recorded = |n: &str| {
+        Command::new(env!("CARGO_BIN_EXE_snowdrift-validate"))
+            .args(["recorded", "--scene"])
+            .arg(scenes.join(format!("{n}.toml")))
+            .arg("-o")
+            .arg(&report)
+            .output()
+            .unwrap()
+            .status
+            .code()
+    };
+    assert_eq!(recorded("tsuchiya2002-cg2"), Some(0));
+    assert_eq!(recorded("zhao2016-case2-cg2"), Some(1));
 }

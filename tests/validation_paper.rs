@@ -59,6 +59,13 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
     chain(&case("c2"), rise, 0.07, (14_000.0, 17_000.0), 1.5);
     // Table 4, h0 0.05 m: steeper.
     chain(&case("t4"), steep, 0.05, (14_000.0, 13_000.0), 1.0);
+    // Case 2's coupled run in two invocations, 3,600 and 1,800 s of wall: 1.50 h.
+    std::fs::write(
+        case("c2").join("run/cost.tsv"),
+        "t_start_s\tt_end_s\twall_s\tdem_s\tair_s\tcoupling_s\tio_s\tdem_steps\tthreads\n\
+         0\t1\t3600\t3000\t500\t50\t50\t1000\t2\n1\t1.5\t1800\t1500\t250\t25\t25\t500\t2\n",
+    )
+    .unwrap();
     let cases: Vec<CaseResult> = [
         ("tsuchiya2002-cg2", "c1"),
         ("zhao2016-case2-cg2", "c2"),
@@ -95,7 +102,7 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
         "{md}"
     );
     assert!(
-        md.contains("| 14.6 | 14 | 1.50 vs 7.48: fails (-80 %) | 0.000 / 0.000 |"),
+        md.contains("| 14.6 | 14 | 1.50 vs 7.48: fails (-80 %) | 0.000 / 0.000 | 1.50 |"),
         "{md}"
     );
     assert!(md.contains("Case 2: the paper says the stable form is basically identical to Case 1's; L2 of s/s_max 0.000 against 0.100"), "{md}");

@@ -102,6 +102,8 @@ pub struct CaseResult {
     pub n0: f64,
     pub n_c: f64,
     pub mean_ke_j: f64,
+    /// Wall time of the coupled run over all its invocations [s] (`run/cost.tsv`), if logged.
+    pub coupled_wall_s: Option<f64>,
 }
 
 /// The named columns of the CSV file at `path`.
@@ -141,6 +143,7 @@ impl CaseResult {
             n0: f64::NAN,
             n_c: f64::NAN,
             mean_ke_j: f64::NAN,
+            coupled_wall_s: None,
         })
     }
 
@@ -195,6 +198,8 @@ impl CaseResult {
         c.n0 = on_roof[0] * per_slab;
         c.n_c = on_roof[on_roof.len() - 1] * per_slab;
         c.mean_ke_j = window_mean(&t, &ke, KE_WINDOW_FRACTION).unwrap_or(f64::NAN);
+        let cost = crate::diagnostics::cost::read(&out.join("run"));
+        c.coupled_wall_s = (!cost.is_empty()).then(|| cost.iter().map(|r| r.wall_s).sum());
         Ok(c)
     }
 
@@ -330,7 +335,7 @@ pub fn write(
         100.0 * KE_WINDOW_FRACTION
     );
     md.push_str(
-        "| case | t end (s) | stable from (s) | paper t0 (s) | on roof | paper n_C | mean KE (J) | T_N (h) | paper T_N (h) | ineq. (30): T_C vs lambda T_N (s) | L2 / largest bin vs Case 1 |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| case | t end (s) | stable from (s) | paper t0 (s) | on roof | paper n_C | mean KE (J) | T_N (h) | paper T_N (h) | ineq. (30): T_C vs lambda T_N (s) | L2 / largest bin vs Case 1 | coupled run wall (h) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut csv_rows = vec![];
     let mut verdicts = vec![];
@@ -350,7 +355,7 @@ pub fn write(
             )
         });
         md.push_str(&format!(
-            "| {} | {:.2} | {} | {} | {:.0} | {} | {:.3e} | {:.1} | {} | {ineq} | {} |\n",
+            "| {} | {:.2} | {} | {} | {:.0} | {} | {:.3e} | {:.1} | {} | {ineq} | {} | {} |\n",
             c.label,
             c.t_end_s,
             opt(c.t_stable_s, 2),
@@ -361,6 +366,7 @@ pub fn write(
             st.t_n_h,
             opt(r.t_n_h, 0),
             diff.map_or("reference".into(), |(l2, mx)| format!("{l2:.3} / {mx:.3}")),
+            opt(c.coupled_wall_s.map(|s| s / 3600.0), 2),
         ));
         csv_rows.push(vec![
             c.name.clone(),
@@ -374,6 +380,8 @@ pub fn write(
             diff.map_or(String::new(), |d| format!("{:.4}", d.0)),
             diff.map_or(String::new(), |d| format!("{:.4}", d.1)),
             format!("{:.4}", c.slope_to(2.5)),
+            c.coupled_wall_s
+                .map_or(String::new(), |s| format!("{s:.0}")),
         ]);
         // Verdicts against the paper's statements (Sect. 4.5).
         if let Some(tn) = r.t_n_h {
@@ -459,6 +467,7 @@ pub fn write(
         "l2_vs_case1",
         "max_bin_vs_case1",
         "slope_0_2.5",
+        "coupled_wall_s",
     ];
     std::fs::write(&csvp, csv_text(&[], &header, csv_rows))
         .map_err(|e| format!("{}: {e}", csvp.display()))?;

@@ -68,6 +68,7 @@ pub fn save(
         "n0_per_0.011m": c.n0,
         "n_c_per_0.011m": c.n_c,
         "mean_ke_j": c.mean_ke_j,
+        "coupled_wall_s": c.coupled_wall_s,
         "l2_vs_case1": vs_case1.map(|d| d.0),
         "max_bin_vs_case1": vs_case1.map(|d| d.1),
     });
@@ -151,6 +152,7 @@ pub fn load(scene_path: &Path, report: &Path) -> Result<Recorded, String> {
     case.n0 = field("n0_per_0.011m")?.as_f64().unwrap_or(f64::NAN);
     case.n_c = needed("n_c_per_0.011m")?;
     case.mean_ke_j = field("mean_ke_j")?.as_f64().unwrap_or(f64::NAN);
+    case.coupled_wall_s = j.get("coupled_wall_s").and_then(|v| v.as_f64());
     let vs_case1 = field("l2_vs_case1")?.as_f64().map(|l2| {
         (
             l2,

@@ -23,6 +23,8 @@ LABELS = {
     "Table 4, h0 0.05 m": "zhao2016-table4-h050-cg2",
     "Table 4, h0 0.075 m": "zhao2016-table4-h075-cg2",
 }
+# Wall time of the coupled run where validation/README.md gives it for the whole run.
+WALL_S = {"zhao2016-case2-cg2": 1145.0}  # "2.1 s, 1,145 s of wall for the coupled run"
 REPORTS = {
     "tsuchiya2002-cg2": "validation/case1-cg2/report.md",
     "tsuchiya2002-seed2-cg2": "validation/paper/tsuchiya2002-seed2-cg2/report.md",
@@ -107,6 +109,7 @@ def main():
             "mean_ke_j": num("mean_ke_j"),
             "l2_vs_case1": num("l2_vs_case1"),
             "max_bin_vs_case1": num("max_bin_vs_case1"),
+            "coupled_wall_s": WALL_S.get(name),
         }
         json.dump(rec, open(f"{R}/cases/{name}.json", "w"), indent=2)
         open(f"{R}/cases/{name}.json", "a").write("\n")

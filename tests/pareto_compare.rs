@@ -147,13 +147,25 @@ fn study_figures_against_hand_values() {
     assert_eq!(b.diff_ref.unwrap(), (0.0, 0.0));
     let out = tmp.join("out");
     let files = write(&plan, &sweep, &rows, "Test study", &out).unwrap();
-    assert_eq!(files.len(), 4);
+    // report, summary, profiles (svg, png) and the cost-accuracy chart of the two finished
+    // points (svg, png): one marker each and the scatter dashed at seed2's L2.
+    assert_eq!(files.len(), 6);
+    let svg = std::fs::read_to_string(out.join("cost-accuracy.svg")).unwrap();
+    assert_eq!(
+        svg.matches("<circle").count(),
+        4,
+        "2 markers and 2 legend circles"
+    );
     let md = std::fs::read_to_string(tmp.join("out/report.md")).unwrap();
     assert!(
         md.contains("| other |") && md.contains("running") && md.contains("realisation scatter"),
         "{md}"
     );
     assert!(md.contains("240 (92 %)"), "{md}");
+    assert!(
+        md.contains("![cost against difference](cost-accuracy.png)"),
+        "{md}"
+    );
     // Every two points: other - seed2 = (0, 0, -0.4, -0.2, 0.1, 0.2): L2 sqrt(0.25/6) = 0.204,
     // largest 0.4; on the row of `other`, before its own (empty) cell.
     assert!(

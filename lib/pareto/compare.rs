@@ -331,7 +331,63 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
          scaled to the criteria's slab. Cost: run/cost.tsv of the coupled stage.\n\n\
          ![final profiles](profiles.png)"
     );
+    if cost_points(rows).len() >= 2 {
+        let _ = writeln!(
+            s,
+            "\nCost against accuracy over the whole drift: each finished point's wall time per \
+             simulated second against its L2 difference from the reference, the realisation \
+             scatter dashed (the points ran beside other work: their costs carry the machine's \
+             load).\n\n![cost against difference](cost-accuracy.png)"
+        );
+    }
     s
+}
+
+/// (id, L2 from the reference, wall s per simulated second) of the finished points with both.
+fn cost_points(rows: &[PointFigures]) -> Vec<(&str, f64, f64)> {
+    rows.iter()
+        .filter(|r| r.status.starts_with("finished"))
+        .filter_map(|r| Some((r.id.as_str(), r.diff_ref?.0, r.wall_per_sim_s?)))
+        .collect()
+}
+
+/// The Pareto chart of a study over its whole drift: cost against the difference from the
+/// reference, one marker per point, the largest realisation scatter as a dashed line.
+fn cost_chart(rows: &[PointFigures], title: &str, stem: &Path) -> Result<Vec<PathBuf>, String> {
+    let pts = cost_points(rows);
+    if pts.len() < 2 {
+        return Ok(vec![]);
+    }
+    let mut chart = LineChart::new(
+        &format!("{title}: cost against difference from the reference"),
+        "L2 of s/S_d against the reference",
+        "coupled run wall s per simulated s",
+    );
+    chart.legend = LegendCorner::UpperRight;
+    let y_max = pts.iter().map(|p| p.2).fold(0.0, f64::max);
+    for (k, (id, l2, w)) in pts.iter().enumerate() {
+        chart
+            .series
+            .push(Series::new(id, vec![*l2], vec![*w], SeriesKind::Points).with_colour(k));
+    }
+    let scatter = rows
+        .iter()
+        .filter(|r| is_noise(&r.knob))
+        .filter_map(|r| r.diff_ref.map(|d| d.0))
+        .fold(f64::NAN, f64::max);
+    if scatter.is_finite() {
+        chart.series.push(
+            Series::new(
+                "realisation scatter",
+                vec![scatter, scatter],
+                vec![0.0, 1.1 * y_max],
+                SeriesKind::Dashed,
+            )
+            .with_colour(pts.len()),
+        );
+    }
+    let w = write_line_chart(&chart, stem).map_err(|e| e.to_string())?;
+    Ok(vec![w.svg, w.png])
 }
 
 /// The L2 and largest-bin difference of s/S_d between every two points with a profile, so that
@@ -464,5 +520,6 @@ pub fn write(
         files.push(w.svg);
         files.push(w.png);
     }
+    files.extend(cost_chart(rows, title, &out.join("cost-accuracy"))?);
     Ok(files)
 }

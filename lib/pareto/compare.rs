@@ -311,7 +311,7 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
             num(r.grains_on_roof, 0),
         );
     }
-    let noise: Vec<&PointFigures> = rows.iter().filter(|r| is_noise(&r.knob)).collect();
+    let noise: Vec<&PointFigures> = rows.iter().filter(|r| seed_only(r)).collect();
     for n in noise {
         if let Some((l2, mx)) = n.diff_ref {
             let _ = writeln!(
@@ -343,6 +343,13 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
     s
 }
 
+/// A point that differs from the reference only by its bed seed: its difference is the
+/// reference's realisation scatter. (A seed of another setting, `change` naming more keys,
+/// differs by both; the pairwise table sets it against its own setting.)
+fn seed_only(r: &PointFigures) -> bool {
+    is_noise(&r.knob) && !r.change.contains(", ")
+}
+
 /// (id, L2 from the reference, wall s per simulated second) of the finished points with both.
 fn cost_points(rows: &[PointFigures]) -> Vec<(&str, f64, f64)> {
     rows.iter()
@@ -372,7 +379,7 @@ fn cost_chart(rows: &[PointFigures], title: &str, stem: &Path) -> Result<Vec<Pat
     }
     let scatter = rows
         .iter()
-        .filter(|r| is_noise(&r.knob))
+        .filter(|r| seed_only(r))
         .filter_map(|r| r.diff_ref.map(|d| d.0))
         .fold(f64::NAN, f64::max);
     if scatter.is_finite() {
@@ -383,7 +390,8 @@ fn cost_chart(rows: &[PointFigures], title: &str, stem: &Path) -> Result<Vec<Pat
                 vec![0.0, 1.1 * y_max],
                 SeriesKind::Dashed,
             )
-            .with_colour(pts.len()),
+            // The reference's colour: the scatter is its own.
+            .with_colour(0),
         );
     }
     let w = write_line_chart(&chart, stem).map_err(|e| e.to_string())?;

@@ -66,10 +66,15 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
          0\t1\t3600\t3000\t500\t50\t50\t1000\t2\n1\t1.5\t1800\t1500\t250\t25\t25\t500\t2\n",
     )
     .unwrap();
+    // Cases 3 and 4 (inflow only): the same steep form, at other depths.
+    chain(&case("c3"), steep, 0.3, (0.0, 6_000.0), 20.0);
+    chain(&case("c4"), steep, 0.4, (0.0, 9_000.0), 100.0);
     let cases: Vec<CaseResult> = [
         ("tsuchiya2002-cg2", "c1"),
         ("zhao2016-case2-cg2", "c2"),
         ("zhao2016-table4-h050-cg2", "t4"),
+        ("zhao2016-case3-cg2", "c3"),
+        ("zhao2016-case4-cg2", "c4"),
     ]
     .iter()
     .map(|(s, d)| CaseResult::read(&p(s), &case(d)).unwrap())
@@ -110,6 +115,10 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
         md.contains("Case 1: T_N 23.1 h against the paper's 24 h (0.96 times): the same order."),
         "{md}"
     );
+    assert!(
+        md.contains("- Cases 3 and 4: the paper finds the two inflow-only forms similar; L2 of s/s_max between them 0.000 (largest bin 0.000) against 0.100: agrees."),
+        "{md}"
+    );
     // Table 4: two of three cases, so the gradient is shown, not judged.
     assert!(md.contains("not judged, a case is missing"), "{md}");
     assert!(md.contains("- Case 3: still running"), "{md}");
@@ -123,7 +132,7 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
         assert!(out.join(f).exists(), "{f}");
     }
     // Without Case 1 there is no report.
-    let e = write(&cases[1..], &rows, None, &[], &[], "Test", &out)
+    let e = write(&cases[1..3], &rows, None, &[], &[], "Test", &out)
         .err()
         .unwrap();
     assert!(e.contains("needs Case 1"), "{e}");

@@ -415,6 +415,17 @@ pub fn write(
             ));
         }
     }
+    // Sect. 4.5: the inflow-only Cases 3 and 4 reach forms similar to each other.
+    let of_case = |k: u8| cases.iter().find(|c| c.table == 3 && c.case == k);
+    if let (Some(c3), Some(c4)) = (of_case(3), of_case(4)) {
+        if let Some((l2, mx)) = c4.shape_difference(c3) {
+            verdicts.push(format!(
+                "- Cases 3 and 4: the paper finds the two inflow-only forms similar; L2 of s/s_max \
+                 between them {l2:.3} (largest bin {mx:.3}) against {limit:.3}: {}.",
+                if l2 <= limit { "agrees" } else { "does not agree" }
+            ));
+        }
+    }
     // Fig. 12: the gradient of s/s_max over x/H 0-2.5 becomes gentler as particles increase.
     let slopes: Vec<String> = t4
         .iter()

@@ -161,8 +161,12 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
             }
             _ => {
                 let r = read_run(d, &scene, o.window_fraction)?;
+                // A run already recorded keeps its record (and the date it was written);
+                // `snowdrift-calibrate record` rewrites one.
                 if let (Some(rec), false) = (&o.records, o.dry_run) {
-                    record::save(&r, o.window_fraction, rec)?;
+                    if !record::record_path(rec, &name).exists() {
+                        record::save(&r, o.window_fraction, rec)?;
+                    }
                 }
                 r
             }

@@ -250,6 +250,24 @@ fn speed_skin(v: V3, two_h: f64, base: f64, cap: f64) -> f64 {
     }
 }
 
+/// The particles of cell `c` of a rebuild's grid, as a range in cell order: from the dense
+/// cell array, or from the map of occupied cells of a sparse grid.
+#[inline(always)]
+fn cell_range(
+    dense: bool,
+    cell_start: &[u32],
+    cell_map: &rustc_hash::FxHashMap<u64, (u32, u32)>,
+    c: usize,
+) -> (usize, usize) {
+    if dense {
+        (cell_start[c] as usize, cell_start[c + 1] as usize)
+    } else {
+        cell_map
+            .get(&(c as u64))
+            .map_or((0, 0), |&(s, e)| (s as usize, e as usize))
+    }
+}
+
 /// Particles per task of the pair search.
 const SEARCH_CHUNK: usize = 512;
 
@@ -292,13 +310,7 @@ impl PairSearch<'_> {
     /// Particles of the cell `c` (an index range in cell order).
     #[inline(always)]
     fn range(&self, c: usize) -> (usize, usize) {
-        if self.dense {
-            (self.cell_start[c] as usize, self.cell_start[c + 1] as usize)
-        } else {
-            self.cell_map
-                .get(&(c as u64))
-                .map_or((0, 0), |&(s, e)| (s as usize, e as usize))
-        }
+        cell_range(self.dense, self.cell_start, self.cell_map, c)
     }
 
     /// Calls `f(j)` for every particle j of larger id within r_i + r_j + skin of particle i,

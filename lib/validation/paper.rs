@@ -117,6 +117,11 @@ impl CaseResult {
     /// input mode, initial depth and inflow) and nothing measured yet.
     pub fn of_scene(scene_path: &Path) -> Result<Self, String> {
         let scene = Scene::load(scene_path).map_err(|e| e.to_string())?.scene;
+        Self::of_loaded(scene_path, &scene)
+    }
+
+    /// [`Self::of_scene`] for a scene already loaded from `scene_path`.
+    fn of_loaded(scene_path: &Path, scene: &Scene) -> Result<Self, String> {
         let name = scene_path
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
@@ -149,8 +154,8 @@ impl CaseResult {
 
     /// Read the chain of `scene` from `out` (`profile/`, `run/diagnostics.csv`).
     pub fn read(scene_path: &Path, out: &Path) -> Result<Self, String> {
-        let mut c = Self::of_scene(scene_path)?;
         let scene = Scene::load(scene_path).map_err(|e| e.to_string())?.scene;
+        let mut c = Self::of_loaded(scene_path, &scene)?;
         let csv = out.join("profile/profile.csv");
         if !csv.exists() {
             // A coupled run that ended without a profile: say what it left on the roof.

@@ -175,15 +175,8 @@ impl NeighbourList {
         // 4. Each mover's pairs: the grid's particles that stayed in their cells, then the
         // stale ones (a pair of two movers once, from the one of smaller id).
         let (pos, rad, ids, skins) = (&self.ref_pos, &parts.radius, &parts.id, &self.skin);
-        let cell_range = |c: usize| -> (usize, usize) {
-            if kept.dense {
-                (self.cell_start[c] as usize, self.cell_start[c + 1] as usize)
-            } else {
-                self.cell_map
-                    .get(&(c as u64))
-                    .map_or((0, 0), |&(s, e)| (s as usize, e as usize))
-            }
-        };
+        let cell_range =
+            |c: usize| super::cell_range(kept.dense, &self.cell_start, &self.cell_map, c);
         let order = &self.order;
         let at = |s: usize| {
             if order.is_empty() {

@@ -10,16 +10,9 @@ use snowdrift::dem::neighbours::{NeighbourList, WallHistory};
 use snowdrift::dem::{DemRng, Domain, Particles};
 
 mod common;
-use common::thrown_bed;
+use common::{pool, thrown_bed};
 
 use rand::Rng;
-
-fn pool(n: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .unwrap()
-}
 
 const SKIN: f64 = 0.6e-3;
 const DT: f64 = 4e-6;

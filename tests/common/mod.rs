@@ -10,6 +10,14 @@ pub mod thrown_bed;
 
 use snowdrift::mesh::Grid;
 
+/// A rayon pool of `n` threads, for runs compared across thread counts.
+pub fn pool(n: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .unwrap()
+}
+
 /// `n` cells over [a, b], geometric, first cell `h0` at a (or at b if `from_end`).
 pub fn graded(a: f64, b: f64, n: usize, h0: f64, from_end: bool) -> Vec<f64> {
     let len = b - a;

@@ -93,6 +93,9 @@ PAPER_SUFFIX := $(if $(filter cg2,$(SCALE)),-cg2,)
 PAPER_SCATTER := tsuchiya2002-seed2$(PAPER_SUFFIX)
 PAPER_SCATTER_ARG := $(if $(wildcard out/$(PAPER_SCATTER)/run/done validation/paper$(PAPER_SUFFIX)/cases/$(PAPER_SCATTER).json),--scatter-case pipelines/$(PAPER_SCATTER).toml=out/$(PAPER_SCATTER))
 PAPER_STATUS := out/paper/status$(PAPER_SUFFIX).tsv
+# The Eq. (34) fits of the roof sweep (validation/calibration-roof, coarse-grained parcels, so
+# for the cg2 set only): the report judges the paper's compensated speeds of Cases 2 and 4.
+PAPER_COMPENSATION := $(if $(PAPER_SUFFIX),$(foreach f,validation/calibration-roof/calibration.toml validation/calibration-roof/mode2/calibration.toml,--compensation $(f)))
 paper: build
 	@mkdir -p out/paper; [ -s $(PAPER_STATUS) ] || printf 'case\texit\treport\n' > $(PAPER_STATUS)
 	@# Each case's line replaces its earlier one; the cases not run now keep theirs.
@@ -112,7 +115,7 @@ paper: build
 # leaves its record in validation/paper[-cg2]/cases/ (commit it): a case whose chain folder is
 # gone (a new machine) is read from its record while its scene is unchanged.
 paper-report: build
-	$(BIN)/snowdrift-validate paper $(foreach c,$(PAPER_CASES),--case pipelines/$(c)$(PAPER_SUFFIX).toml=out/$(c)$(PAPER_SUFFIX)) $(PAPER_SCATTER_ARG) \
+	$(BIN)/snowdrift-validate paper $(foreach c,$(PAPER_CASES),--case pipelines/$(c)$(PAPER_SUFFIX).toml=out/$(c)$(PAPER_SUFFIX)) $(PAPER_SCATTER_ARG) $(PAPER_COMPENSATION) \
 	  --title "The paper's cases$(if $(PAPER_SUFFIX), in coarse grains (l = 2))" -o validation/paper$(PAPER_SUFFIX)
 
 # The report is re-judged on every `make validate` (cheap), so a failed criterion keeps failing.

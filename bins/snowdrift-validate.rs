@@ -97,6 +97,10 @@ enum What {
         table: PathBuf,
         #[arg(long, default_value = "The paper's cases")]
         title: String,
+        /// A calibration.toml of an Eq. (34) sweep on the paper's roof (repeatable, one per
+        /// input mode): the report then judges the paper's compensated speeds with it.
+        #[arg(long = "compensation", value_name = "CALIBRATION_TOML")]
+        compensation: Vec<PathBuf>,
         #[arg(short, long, default_value = "validation/paper")]
         output: PathBuf,
     },
@@ -174,8 +178,16 @@ fn main() -> ExitCode {
             scatter_case,
             table,
             title,
+            compensation,
             output,
-        } => paper(&cases, scatter_case.as_deref(), &table, &title, &output),
+        } => paper(
+            &cases,
+            scatter_case.as_deref(),
+            &table,
+            &compensation,
+            &title,
+            &output,
+        ),
         What::Keys {
             scene,
             scope,
@@ -213,13 +225,22 @@ fn paper(
     cases: &[String],
     scatter_case: Option<&str>,
     table: &std::path::Path,
+    compensation: &[PathBuf],
     title: &str,
     output: &std::path::Path,
 ) -> Result<(), StageError> {
     use snowdrift::validation::{
-        paper::{paper_rows, write, CaseResult},
-        paper_record,
+        paper::{paper_rows, write, CaseResult, ReportInputs},
+        paper_compensation, paper_record,
     };
+    // Read before any case: a bad calibration file is refused before the report is touched.
+    let mut fits = vec![];
+    for f in compensation {
+        fits.extend(
+            paper_compensation::load(f)
+                .map_err(|e| StageError::bad_input(format!("--compensation {e}")))?,
+        );
+    }
     let split = |arg: &str| -> Result<(PathBuf, PathBuf), StageError> {
         arg.split_once('=')
             .map(|(a, b)| (PathBuf::from(a), PathBuf::from(b)))
@@ -282,8 +303,13 @@ fn paper(
             }
         }
     };
-    let r = write(&read, &rows, scatter, &missing, &sources, title, output)
-        .map_err(StageError::bad_input)?;
+    let inputs = ReportInputs {
+        scatter,
+        missing: &missing,
+        sources: &sources,
+        compensation: &fits,
+    };
+    let r = write(&read, &rows, &inputs, title, output).map_err(StageError::bad_input)?;
     for f in &r.files {
         println!("wrote {}", f.display());
     }

@@ -172,3 +172,51 @@ fn calibration_fit_reports_conditioning() {
         c.warnings
     );
 }
+
+#[test]
+fn calibration_fit_speed_band_follows_least_squares() {
+    // The band of a compensated speed comes from the covariance of (ln a, b, c). Two identities
+    // of least squares fix it: at the centroid of the regressors the fitted mean has variance
+    // s^2 / n (s^2 = SS_res / (n - 3)), and its diagonal holds the standard errors. Its
+    // coverage is checked too: the true speed lies within 2 standard errors for about 95 % of
+    // noisy sweeps (Student t with 17 degrees of freedom: 94 %).
+    let f = fit_power_law(&sweep(Some((0.02, 7)))).unwrap();
+    let pts = sweep(Some((0.02, 7)));
+    let n = pts.len() as f64;
+    let mean = |g: &dyn Fn(&SweepPoint) -> f64| pts.iter().map(g).sum::<f64>() / n;
+    let centroid = [
+        1.0,
+        mean(&|p| p.mean_ke_j.ln()),
+        mean(&|p| p.inflow_rate_per_s.ln()),
+    ];
+    let s = f.rms_residual_log * (n / (n - 3.0)).sqrt();
+    let at_centroid = f.ln_speed_se(centroid);
+    println!(
+        "se at the centroid {at_centroid:.6e}, s / sqrt(n) {:.6e}",
+        s / n.sqrt()
+    );
+    assert!((at_centroid / (s / n.sqrt()) - 1.0).abs() < 1e-9);
+    assert!((f.ln_speed_se([0.0, 1.0, 0.0]) / f.se_b - 1.0).abs() < 1e-12);
+    assert!((f.ln_speed_se([0.0, 0.0, 1.0]) / f.se_c - 1.0).abs() < 1e-12);
+    let (lo, hi) = f.speed_band(10.0, [0.0, 0.0, 1.0], 2.0);
+    assert!((hi / 10.0).ln() > 0.0 && ((hi / lo).ln() - 4.0 * f.se_c).abs() < 1e-12);
+
+    // Coverage at a point off the centroid (low energy, high rate: the band is wider there).
+    let (e, rate): (f64, f64) = (
+        (12.0 / (A * f64::powf(10_000.0, C))).powf(1.0 / B),
+        10_000.0,
+    );
+    let truth = A * e.powf(B) * rate.powf(C);
+    let seeds = 400;
+    let inside = (100..100 + seeds)
+        .filter(|&seed| {
+            let f = fit_power_law(&sweep(Some((0.02, seed)))).unwrap();
+            let x = [1.0, e.ln(), rate.ln()];
+            let (lo, hi) = f.speed_band(f.inlet_speed(e, rate), x, 2.0);
+            (lo..=hi).contains(&truth)
+        })
+        .count();
+    let share = inside as f64 / seeds as f64;
+    println!("true speed within 2 se in {inside} of {seeds} noisy sweeps ({share:.3})");
+    assert!((0.90..=0.98).contains(&share), "coverage {share}");
+}

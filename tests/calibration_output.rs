@@ -57,7 +57,10 @@ fn calibration_writers_and_chart() {
             target_mean_ke_j: e_ref,
             inlet_speed_m_s: v_comp,
             fit: "all points".into(),
+            inlet_speed_low_m_s: 0.95 * v_comp,
+            inlet_speed_high_m_s: 1.05 * v_comp,
         }),
+        span_m: Some(0.011),
     };
     let toml_path = dir.join("calibration.toml");
     write_calibration_toml(&report, &toml_path).unwrap();
@@ -66,6 +69,8 @@ fn calibration_writers_and_chart() {
     assert_eq!(back.sweep.len(), 12);
     assert!((back.fit.as_ref().unwrap().b - 0.45).abs() < 1e-9);
     assert!((back.target.as_ref().unwrap().inlet_speed_m_s - v_comp).abs() < 1e-9);
+    assert!((back.target.as_ref().unwrap().inlet_speed_high_m_s / v_comp - 1.05).abs() < 1e-12);
+    assert_eq!(back.span_m, Some(0.011));
     assert!((back.runs[0].t_n_h - 12.961).abs() < 1e-3);
 
     let csv_path = dir.join("calibration.csv");

@@ -2,7 +2,7 @@
 //! hand: T_N, inequality (30), the shape difference and the verdicts against hand-computed
 //! values.
 
-use snowdrift::validation::paper::{paper_rows, write, CaseResult};
+use snowdrift::validation::paper::{paper_rows, write, CaseResult, ReportInputs};
 use std::path::{Path, PathBuf};
 
 fn root() -> &'static Path {
@@ -81,16 +81,13 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
     .collect();
     let rows = paper_rows(&root().join("data/reference/zhao2016_cases.csv")).unwrap();
     let out = dir.join("report");
-    let r = write(
-        &cases,
-        &rows,
-        Some(0.05),
-        &["Case 3: still running".into()],
-        &[],
-        "Test",
-        &out,
-    )
-    .unwrap();
+    let missing = ["Case 3: still running".to_string()];
+    let inputs = ReportInputs {
+        scatter: Some(0.05),
+        missing: &missing,
+        ..Default::default()
+    };
+    let r = write(&cases, &rows, &inputs, "Test", &out).unwrap();
     println!("{}", r.markdown);
     // By hand: n0 = 28,000 x 4.4 = 123,200 grains over h0 = 0.1 m: 1.232e6 per m; the storm
     // lays 0.1 m in 86,400 s, so n_tN = 1.42593 /s. Case 1: n_C = 27,000 x 4.4 = 118,800,
@@ -131,8 +128,26 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
     ] {
         assert!(out.join(f).exists(), "{f}");
     }
+    // Case 2 with another form: the verdict names inequality (30)'s failure as a likely reason,
+    // with the inflow's share by hand: 10,000 /s x 1.5 s = 15,000 of its 74,800 grains, and the
+    // paper's own t0 = 1.5 s fails (30) too.
+    chain(&case("c2b"), steep, 0.07, (14_000.0, 17_000.0), 1.5);
+    let c2b = CaseResult::read(&p("zhao2016-case2-cg2"), &case("c2b")).unwrap();
+    let other = write(
+        &[cases[0].clone(), c2b],
+        &rows,
+        &inputs,
+        "Test",
+        &dir.join("report-b"),
+    )
+    .unwrap();
+    assert!(
+        other.markdown.contains(": does not agree; inequality (30) fails for it (1.50 s against 7.48 s, as the paper's own 1.5 s does): by its end the inflow had brought at most 15000 of the 74800 grains on the roof"),
+        "{}",
+        other.markdown
+    );
     // Without Case 1 there is no report.
-    let e = write(&cases[1..3], &rows, None, &[], &[], "Test", &out)
+    let e = write(&cases[1..3], &rows, &ReportInputs::default(), "Test", &out)
         .err()
         .unwrap();
     assert!(e.contains("needs Case 1"), "{e}");

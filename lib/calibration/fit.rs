@@ -52,6 +52,10 @@ pub struct PowerLawFit {
     /// Why the fit should not be trusted far, in words (empty when none applies).
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// Covariance of (ln a, b, c), s^2 (X^T X)^-1: what a compensated speed's band is made of
+    /// (zeros when the fit has no spare degrees of freedom, or was written before it was kept).
+    #[serde(default)]
+    pub covariance: [[f64; 3]; 3],
 }
 
 /// Condition number above which b and c count as confounded (|r| > 0.98).
@@ -66,6 +70,23 @@ impl PowerLawFit {
     /// The fit inverted for the energy: E = (v / (a n^c))^(1/b), J.
     pub fn energy(&self, v_m_s: f64, n_per_s: f64) -> f64 {
         (v_m_s / (self.a * n_per_s.powf(self.c))).powf(1.0 / self.b)
+    }
+    /// Standard error of the fitted ln v for the linear combination `x` of (ln a, b, c):
+    /// sqrt(x^T C x). At a point, x = (1, ln E, ln n); for a speed that keeps the energy of
+    /// another point of the same fit, (0, 0, ln(n / n_ref)), as a and b then cancel.
+    pub fn ln_speed_se(&self, x: [f64; 3]) -> f64 {
+        let mut v = 0.0;
+        for (i, xi) in x.iter().enumerate() {
+            for (j, xj) in x.iter().enumerate() {
+                v += xi * self.covariance[i][j] * xj;
+            }
+        }
+        v.max(0.0).sqrt()
+    }
+    /// The band v exp(-+ k se) of the fitted speed `v` whose ln has the combination `x`.
+    pub fn speed_band(&self, v_m_s: f64, x: [f64; 3], k: f64) -> (f64, f64) {
+        let s = k * self.ln_speed_se(x);
+        (v_m_s * (-s).exp(), v_m_s * s.exp())
     }
 }
 
@@ -189,5 +210,6 @@ pub fn fit_power_law(points: &[SweepPoint]) -> Result<PowerLawFit, CalibrationEr
         dof,
         condition_number,
         warnings,
+        covariance: std::array::from_fn(|i| std::array::from_fn(|j| s2 * inv[(i, j)])),
     })
 }

@@ -63,6 +63,16 @@ pub struct CompensatedSpeed {
     /// Which fit gave it: "all points" or "input mode <m>".
     #[serde(default)]
     pub fit: String,
+    /// The speed within two standard errors of the fitted ln v at the target (the fit's
+    /// uncertainty, not a run's scatter about it), m/s; NaN in files written before.
+    #[serde(default = "nan")]
+    pub inlet_speed_low_m_s: f64,
+    #[serde(default = "nan")]
+    pub inlet_speed_high_m_s: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
 }
 
 /// The Eq. (34) fit of the points of one input mode (when the sweep has several): the mean
@@ -91,6 +101,10 @@ pub struct CalibrationReport {
     /// Runs of the sweep that stopped on a numerical error and are left out of everything above.
     #[serde(default)]
     pub failed_runs: Vec<FailedRun>,
+    /// The span of the sweep's slab, m: the rates n_tC are per this span (another scene's rate
+    /// must be rescaled to it before the fit is evaluated there).
+    #[serde(default)]
+    pub span_m: Option<f64>,
 }
 
 /// A sweep run that stopped on a numerical error (its `failed` file, written by make calibrate).

@@ -122,11 +122,15 @@ pub fn calibrate(
                 Some(f) => (f, format!("input mode {}", mode.unwrap_or(0))),
                 None => (pooled, "all points".to_string()),
             };
+            let v = f.inlet_speed(e, t.inflow_rate_per_s);
+            let (lo, hi) = f.speed_band(v, [1.0, e.ln(), t.inflow_rate_per_s.ln()], 2.0);
             Some(CompensatedSpeed {
                 target_rate_per_s: t.inflow_rate_per_s,
                 target_mean_ke_j: e,
-                inlet_speed_m_s: f.inlet_speed(e, t.inflow_rate_per_s),
+                inlet_speed_m_s: v,
                 fit: which,
+                inlet_speed_low_m_s: lo,
+                inlet_speed_high_m_s: hi,
             })
         }
     };
@@ -138,6 +142,7 @@ pub fn calibrate(
         fits_by_mode,
         target,
         failed_runs: vec![],
+        span_m: None,
     })
 }
 

@@ -5,6 +5,7 @@ pub mod criteria;
 pub mod judge;
 pub mod ladder;
 pub mod paper;
+pub mod paper_compensation;
 pub mod paper_record;
 pub mod report;
 

@@ -8,6 +8,7 @@
 //! and the inflow-only cases have no initial depth to scale by). T_N is Eq. (27) for Case 1's
 //! storm, 100 mm in 24 h (`calibration::scenario`), with n_tN from Case 1's bed (n0 / h0).
 
+use super::paper_compensation::CompensationFit;
 use crate::calibration::equations::{inequality_30, lambda_n, t_n, Inequality30};
 use crate::calibration::scenario::Snowfall;
 use crate::diagnostics::window_mean;
@@ -94,6 +95,8 @@ pub struct CaseResult {
     pub h0_m: f64,
     /// Inflow [grains/s per 0.011 m slab].
     pub inflow_per_s: f64,
+    /// The scene's inlet reference speed v_b [m/s] (the paper's, for its cases).
+    pub inlet_speed_m_s: f64,
     pub t_end_s: f64,
     pub t_stable_s: Option<f64>,
     pub x_over_h: Vec<f64>,
@@ -141,6 +144,7 @@ impl CaseResult {
             } else {
                 scene.couple.inflow_rate_per_s * TABLE3_SPAN_M / scene.geometry.span_m
             },
+            inlet_speed_m_s: scene.inlet.reference_speed_m_s,
             t_end_s: f64::NAN,
             t_stable_s: None,
             x_over_h: vec![],
@@ -286,18 +290,33 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |v| format!("{v:.digits$}"))
 }
 
-/// Write report.md, cases.csv, fig11 and fig12 into `out`. `cases` must hold Case 1;
-/// `scatter` is the s/s_max L2 between two realisations of Case 1, if measured; `sources` says
-/// where the figures of cases not read from their chain came from (their records).
+/// What the report is made of besides the cases themselves.
+#[derive(Default)]
+pub struct ReportInputs<'a> {
+    /// The s/s_max L2 between two realisations of Case 1, if measured.
+    pub scatter: Option<f64>,
+    /// Cases not in the report yet, and why.
+    pub missing: &'a [String],
+    /// Where the figures of cases not read from their chain came from (their records).
+    pub sources: &'a [String],
+    /// The Eq. (34) fits the wind compensation is judged with (none: no such section).
+    pub compensation: &'a [CompensationFit],
+}
+
+/// Write report.md, cases.csv, fig11 and fig12 into `out`. `cases` must hold Case 1.
 pub fn write(
     cases: &[CaseResult],
     rows: &[PaperRow],
-    scatter: Option<f64>,
-    missing: &[String],
-    sources: &[String],
+    inputs: &ReportInputs,
     title: &str,
     out: &Path,
 ) -> Result<PaperReport, String> {
+    let ReportInputs {
+        scatter,
+        missing,
+        sources,
+        compensation,
+    } = *inputs;
     let case1 = cases
         .iter()
         .find(|c| c.table == 3 && c.case == 1)
@@ -413,8 +432,26 @@ pub fn write(
                 (3, _) => "the form is similar to Case 1's",
                 _ => "the form keeps Case 1's shape",
             };
+            // A run shorter than inequality (30) asks has not yet received the storm's grains.
+            let why = match st.inequality {
+                Some(i) if !within && !i.holds => format!(
+                    "; inequality (30) fails for it ({:.2} s against {:.2} s{}): by its end the \
+                     inflow had brought at most {:.0} of the {:.0} grains on the roof, so its form \
+                     is still mostly its reworked initial bed, a likely reason",
+                    i.t_c_s,
+                    i.lambda_n_t_n_s,
+                    r.t0_s
+                        .filter(|t0| *t0 < i.lambda_n_t_n_s)
+                        .map_or(String::new(), |t0| format!(
+                            ", as the paper's own {t0:.1} s does"
+                        )),
+                    c.inflow_per_s * c.t_end_s,
+                    c.n_c
+                ),
+                _ => String::new(),
+            };
             verdicts.push(format!(
-                "- {}: the paper says {claim}; L2 of s/s_max {l2:.3} against {limit:.3} ({yard}): {}.",
+                "- {}: the paper says {claim}; L2 of s/s_max {l2:.3} against {limit:.3} ({yard}): {}{why}.",
                 c.label,
                 if within { "agrees" } else { "does not agree" }
             ));
@@ -454,6 +491,7 @@ pub fn write(
     md.push_str("\n## Verdicts\n\n");
     md.push_str(&verdicts.join("\n"));
     md.push('\n');
+    md.push_str(&super::paper_compensation::section(cases, compensation));
     if !sources.is_empty() {
         md.push_str(
             "\n## Cases read from their records\n\nTheir chains' folders are not on this machine; \

@@ -328,6 +328,7 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
         .collect();
     let mut report = calibrate(&cfg, &inputs, &use_sweep).map_err(StageError::bad_input)?;
     report.failed_runs = failed;
+    report.span_m = Some(scene.scene.geometry.span_m);
     let staging = Staging::new(&o.output, "calibrate")?;
     let staged = write_outputs(&report, staging.path()).map_err(|e| StageError {
         code: 1,
@@ -358,8 +359,9 @@ pub fn run(o: &CalibrateOptions) -> Result<Vec<PathBuf>, StageError> {
         }
         if let Some(t) = &report.target {
             println!(
-                "compensated inlet speed for n_tC = {} /s keeping {:.4e} J ({} fit): v_b = {:.3} m/s",
-                t.target_rate_per_s, t.target_mean_ke_j, t.fit, t.inlet_speed_m_s
+                "compensated inlet speed for n_tC = {} /s keeping {:.4e} J ({} fit): v_b = {:.3} m/s (2 standard errors of the fit: {:.3} - {:.3} m/s)",
+                t.target_rate_per_s, t.target_mean_ke_j, t.fit, t.inlet_speed_m_s,
+                t.inlet_speed_low_m_s, t.inlet_speed_high_m_s
             );
         }
         for f in &written {

@@ -324,6 +324,7 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
         }
     }
     s.push_str(&pairwise(rows));
+    s.push_str(&super::realisations::section(rows));
     let _ = writeln!(
         s,
         "\nBare: leading bins with s/S_d < {BARE_S_OVER_SD}. End s/S_d: the last bins before the \

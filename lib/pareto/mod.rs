@@ -10,6 +10,7 @@ pub mod compare;
 pub mod front;
 pub mod output;
 pub mod plan;
+pub mod realisations;
 pub mod timing;
 
 pub use accuracy::{Accuracy, Profile};

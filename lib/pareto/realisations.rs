@@ -1,0 +1,222 @@
+//! Is a setting's effect on the final drift larger than the bed seed's? (issue 27's accuracy
+//! check: the new DEM step against the old one, each run on several bed seeds.)
+//!
+//! Points whose changes differ only in `particles.seed` are realisations of one setting. For two
+//! settings with at least two finished realisations each:
+//! - the differences within each setting (every pair of its seeds) are the seed's scatter, and
+//!   the differences across (every seed of one against every seed of the other) hold the
+//!   setting's effect on top of it;
+//! - the statistic is D = mean L2 across - mean L2 within. Were the setting without effect, the
+//!   labels would be exchangeable: a permutation test (Fisher; every split of the pooled runs
+//!   into groups of the same sizes) gives p, the share of splits with a D at least the one
+//!   observed. With 3 + 3 runs there are 20 splits, so p cannot fall below 0.1: the test can
+//!   say "not distinguishable", and "distinguishable" only at the 10 % level;
+//! - issue 27's own test as written is reported beside it: each realisation of the second
+//!   setting against each of the first, no further than the first's seeds from one another.
+
+use super::compare::{difference, PointFigures};
+use std::fmt::Write;
+
+/// The setting of a point: its change without the bed seed.
+fn setting(change: &str) -> String {
+    change
+        .split(", ")
+        .filter(|kv| !kv.trim_start().starts_with("particles.seed ="))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Finished points with a profile, grouped by setting in plan order; groups of two or more.
+fn groups(rows: &[PointFigures]) -> Vec<(String, Vec<&PointFigures>)> {
+    let mut gs: Vec<(String, Vec<&PointFigures>)> = vec![];
+    for r in rows
+        .iter()
+        .filter(|r| r.status.starts_with("finished") && r.profile.is_some())
+    {
+        let s = setting(&r.change);
+        match gs.iter_mut().find(|g| g.0 == s) {
+            Some(g) => g.1.push(r),
+            None => gs.push((s, vec![r])),
+        }
+    }
+    gs.retain(|g| g.1.len() >= 2);
+    gs
+}
+
+/// The permutation test of D on a symmetric matrix of L2 differences `d` of `n_a + n_b` runs,
+/// the first `n_a` of group A: (D observed, p, number of splits).
+pub fn permutation_test(d: &[Vec<f64>], n_a: usize) -> (f64, f64, usize) {
+    let n = d.len();
+    assert!(
+        n <= 20 && n_a >= 2 && n - n_a >= 2,
+        "2 to 18 runs per group, 20 in all"
+    );
+    let stat = |in_a: u32| {
+        let (mut cross, mut nc, mut within, mut nw) = (0.0, 0, 0.0, 0);
+        for i in 0..n {
+            for j in i + 1..n {
+                if (in_a >> i & 1) == (in_a >> j & 1) {
+                    within += d[i][j];
+                    nw += 1;
+                } else {
+                    cross += d[i][j];
+                    nc += 1;
+                }
+            }
+        }
+        cross / nc as f64 - within / nw as f64
+    };
+    let observed = stat((1u32 << n_a) - 1);
+    let (mut splits, mut at_least) = (0usize, 0usize);
+    for mask in 0u32..1 << n {
+        if mask.count_ones() as usize == n_a {
+            splits += 1;
+            // The tolerance keeps the observed split itself (and its mirror) counted.
+            if stat(mask) >= observed - 1e-12 {
+                at_least += 1;
+            }
+        }
+    }
+    (observed, at_least as f64 / splits as f64, splits)
+}
+
+fn label(s: &str) -> String {
+    if s.is_empty() {
+        "the reference setting".into()
+    } else {
+        format!("`{s}`")
+    }
+}
+
+/// The report's section for every two settings with two or more realisations (empty if none).
+pub fn section(rows: &[PointFigures]) -> String {
+    let gs = groups(rows);
+    let mut s = String::new();
+    for (ia, (sa, a)) in gs.iter().enumerate() {
+        for (sb, b) in &gs[ia + 1..] {
+            let runs: Vec<&PointFigures> = a.iter().chain(b.iter()).copied().collect();
+            let diff = |x: &PointFigures, y: &PointFigures| {
+                difference(x.profile.as_ref().unwrap(), y.profile.as_ref().unwrap())
+                    .unwrap_or((f64::NAN, f64::NAN))
+            };
+            let d: Vec<Vec<f64>> = runs
+                .iter()
+                .map(|x| runs.iter().map(|y| diff(x, y).0).collect())
+                .collect();
+            if d.iter().flatten().any(|v| !v.is_finite()) {
+                continue;
+            }
+            let pairs = |g: &[&PointFigures]| -> Vec<(f64, f64)> {
+                let mut v = vec![];
+                for i in 0..g.len() {
+                    for j in i + 1..g.len() {
+                        v.push(diff(g[i], g[j]));
+                    }
+                }
+                v
+            };
+            let (wa, wb) = (pairs(a), pairs(b));
+            let cross: Vec<(f64, f64)> = a
+                .iter()
+                .flat_map(|x| b.iter().map(move |y| (x, y)))
+                .map(|(x, y)| diff(x, y))
+                .collect();
+            let mean = |v: &[(f64, f64)]| v.iter().map(|p| p.0).sum::<f64>() / v.len() as f64;
+            let range = |v: &[(f64, f64)], k: usize| {
+                let pick = |p: &(f64, f64)| if k == 0 { p.0 } else { p.1 };
+                let lo = v.iter().map(pick).fold(f64::INFINITY, f64::min);
+                let hi = v.iter().map(pick).fold(0.0, f64::max);
+                format!("{lo:.3} - {hi:.3}")
+            };
+            let (dobs, p, splits) = permutation_test(&d, a.len());
+            // Equal groups: a split and its mirror give the same D.
+            let min_p = if a.len() == b.len() { 2.0 } else { 1.0 } / splits as f64;
+            // Issue 27 as written: every run of one setting against every run of the other, no
+            // further apart than the yardstick setting's seeds are from one another.
+            let test = |yard: &[(f64, f64)], name: &str| {
+                let (l2, bin) = yard
+                    .iter()
+                    .fold((0.0f64, 0.0f64), |m, p| (m.0.max(p.0), m.1.max(p.1)));
+                let in_l2 = cross.iter().filter(|p| p.0 <= l2).count();
+                let in_bin = cross.iter().filter(|p| p.1 <= bin).count();
+                format!(
+                    "with {name}'s seeds as the yardstick (L2 {l2:.3}, largest bin {bin:.3}): \
+                     {in_l2} of {n} pairs across within it in L2, {in_bin} of {n} in the \
+                     largest bin: {}",
+                    if in_l2 == cross.len() && in_bin == cross.len() {
+                        "met"
+                    } else {
+                        "not met"
+                    },
+                    n = cross.len()
+                )
+            };
+            let ids = |g: &[&PointFigures]| {
+                g.iter()
+                    .map(|r| format!("`{}`", r.id))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let _ = write!(
+                s,
+                "\n### {} against {}\n\n\
+                 Realisations: {} ({}) and {} ({}).\n\n\
+                 | pairs | number | mean L2 | L2 range | largest-bin range |\n|---|---|---|---|---|\n\
+                 | within {} | {} | {:.3} | {} | {} |\n\
+                 | within {} | {} | {:.3} | {} | {} |\n\
+                 | across | {} | {:.3} | {} | {} |\n\n",
+                label(sb),
+                label(sa),
+                a.len(),
+                ids(a),
+                b.len(),
+                ids(b),
+                label(sa),
+                wa.len(),
+                mean(&wa),
+                range(&wa, 0),
+                range(&wa, 1),
+                label(sb),
+                wb.len(),
+                mean(&wb),
+                range(&wb, 0),
+                range(&wb, 1),
+                cross.len(),
+                mean(&cross),
+                range(&cross, 0),
+                range(&cross, 1),
+            );
+            let verdict = if min_p > 0.1 + 1e-12 {
+                "too few seeds for this test to tell at the 10 % level".to_string()
+            } else if p <= 0.1 + 1e-12 {
+                format!(
+                    "the setting's effect is distinguishable from the bed seed's (at the {:.0} % \
+                     level)",
+                    100.0 * p
+                )
+            } else {
+                "the setting's effect is not distinguishable from the bed seed's".to_string()
+            };
+            let _ = writeln!(
+                s,
+                "- Across minus within, mean L2: D = {dobs:+.3}; permutation test over the {splits} \
+                 splits of the {} runs: p = {p:.2} (the smallest this design can give is \
+                 {min_p:.2}): {verdict}.\n\
+                 - Issue 27's test as written (each run of one setting no further from each run of \
+                 the other than the yardstick's seeds are from one another), {}; {}.",
+                runs.len(),
+                test(&wb, &label(sb)),
+                test(&wa, &label(sa)),
+            );
+        }
+    }
+    if s.is_empty() {
+        return s;
+    }
+    format!(
+        "\n## Settings against the bed seed\n\nSettings run on two or more bed seeds \
+         (lib/pareto/realisations.rs): the L2 and largest-bin differences of s/S_d within each \
+         setting and across the two, and whether the setting moves the drift further than \
+         another bed does.\n{s}"
+    )
+}

@@ -146,6 +146,32 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
         "{}",
         other.markdown
     );
+    // A chain whose coupled run is still going says how far it got; once done without a
+    // profile, that it left no drift.
+    let going = case("going");
+    std::fs::create_dir_all(going.join("run")).unwrap();
+    std::fs::write(
+        going.join("run/diagnostics.csv"),
+        "time [s],particles_on_roof [1],particles_airborne [1],particles_removed [1],particles_inserted [1]\n\
+         0.25,100,5,0,105\n0.5,180,20,0,200\n",
+    )
+    .unwrap();
+    let e = CaseResult::read(&p("zhao2016-case4-cg2"), &going)
+        .err()
+        .unwrap();
+    assert!(
+        e.contains("coupled run not finished: reached t = 0.500 s of 100.00 s"),
+        "{e}"
+    );
+    assert!(e.contains("180 on the roof, 20 airborne"), "{e}");
+    std::fs::write(going.join("run/done"), "").unwrap();
+    let e = CaseResult::read(&p("zhao2016-case4-cg2"), &going)
+        .err()
+        .unwrap();
+    assert!(
+        e.contains("ran to t = 0.50 s but left no drift to profile"),
+        "{e}"
+    );
     // Without Case 1 there is no report.
     let e = write(&cases[1..3], &rows, &ReportInputs::default(), "Test", &out)
         .err()

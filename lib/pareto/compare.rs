@@ -311,7 +311,11 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
             num(r.grains_on_roof, 0),
         );
     }
-    let noise: Vec<&PointFigures> = rows.iter().filter(|r| seed_only(r)).collect();
+    // A running point's profile is not yet a realisation of the final drift.
+    let noise: Vec<&PointFigures> = rows
+        .iter()
+        .filter(|r| seed_only(r) && r.status.starts_with("finished"))
+        .collect();
     for n in noise {
         if let Some((l2, mx)) = n.diff_ref {
             let _ = writeln!(

@@ -168,6 +168,19 @@ impl CaseResult {
                 .ok()
                 .and_then(|t| last_balance(&t))
             {
+                // A run still going (or stopped, to be resumed) says how far it got.
+                if !out.join("run/done").exists() {
+                    return Err(format!(
+                        "coupled run not finished: reached t = {:.3} s of {:.2} s (the scene's \
+                         end; the criteria may stop it sooner), {:.0} on the roof, {:.0} \
+                         airborne (last row of {}); `make paper` resumes it",
+                        last[0],
+                        scene.couple.end_time_s,
+                        last[1],
+                        last[2],
+                        ended.display()
+                    ));
+                }
                 return Err(format!(
                     "ran to t = {:.2} s but left no drift to profile: {:.0} on the roof, {:.0} \
                      airborne, {:.0} removed of {:.0} inserted (last row of {})",

@@ -130,7 +130,8 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
     }
     // Case 2 with another form: the verdict names inequality (30)'s failure as a likely reason,
     // with the inflow's share by hand: 10,000 /s x 1.5 s = 15,000 of its 74,800 grains, and the
-    // paper's own t0 = 1.5 s fails (30) too.
+    // paper's own t0 = 1.5 s fails (30) too. Where it differs most, by hand: at x/H 0.05 the
+    // steep form has 0.216 / 0.984 = 0.220 of its peak and Case 1's 0.51 / 0.99 = 0.515.
     chain(&case("c2b"), steep, 0.07, (14_000.0, 17_000.0), 1.5);
     let c2b = CaseResult::read(&p("zhao2016-case2-cg2"), &case("c2b")).unwrap();
     let other = write(
@@ -142,7 +143,7 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
     )
     .unwrap();
     assert!(
-        other.markdown.contains(": does not agree; inequality (30) fails for it (1.50 s against 7.48 s, as the paper's own 1.5 s does): by its end the inflow had brought at most 15000 of the 74800 grains on the roof"),
+        other.markdown.contains(": does not agree (s/s_max lower than Case 1's by up to 0.30, at x/H 0.05); inequality (30) fails for it (1.50 s against 7.48 s, as the paper's own 1.5 s does): by its end the inflow had brought at most 15000 of the 74800 grains on the roof"),
         "{}",
         other.markdown
     );

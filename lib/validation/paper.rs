@@ -253,6 +253,18 @@ impl CaseResult {
         }
         (n > 0).then(|| ((sum / n as f64).sqrt(), max))
     }
+
+    /// Where s/s_max differs most from `other`'s: (x/H of the bin, this minus other).
+    pub fn largest_difference_at(&self, other: &CaseResult) -> Option<(f64, f64)> {
+        self.x_over_h
+            .iter()
+            .zip(&self.s_over_smax)
+            .filter_map(|(x, s)| {
+                let j = other.x_over_h.iter().position(|c| (c - x).abs() < 1e-6)?;
+                Some((*x, s - other.s_over_smax[j]))
+            })
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    }
 }
 
 /// The calibration of one case under Case 1's storm.
@@ -445,6 +457,17 @@ pub fn write(
                 (3, _) => "the form is similar to Case 1's",
                 _ => "the form keeps Case 1's shape",
             };
+            // By how much, where, and the likely reason the report can see.
+            let at = c.largest_difference_at(case1).filter(|_| !within).map_or(
+                String::new(),
+                |(x, d)| {
+                    format!(
+                        " (s/s_max {} than Case 1's by up to {:.2}, at x/H {x:.2})",
+                        if d > 0.0 { "higher" } else { "lower" },
+                        d.abs()
+                    )
+                },
+            );
             // A run shorter than inequality (30) asks has not yet received the storm's grains.
             let why = match st.inequality {
                 Some(i) if !within && !i.holds => format!(
@@ -461,10 +484,23 @@ pub fn write(
                     c.inflow_per_s * c.t_end_s,
                     c.n_c
                 ),
+                _ if within => String::new(),
+                // A form still changing at its cap is not yet the stable form.
+                _ if c.t_stable_s.is_none() => format!(
+                    "; it was not stable by its end at {:.2} s (criterion 3), so its form was \
+                     still changing, a likely reason",
+                    c.t_end_s
+                ),
+                // Inflow only: nothing to rework, the roof holds the inflow's own deposit.
+                _ if c.input_mode == 3 && case1.input_mode == 1 => {
+                    "; it has no initial bed: what lies on the roof is where the inflow's grains \
+                     came to rest, not Case 1's bed reworked by the wind, a likely reason"
+                        .to_string()
+                }
                 _ => String::new(),
             };
             verdicts.push(format!(
-                "- {}: the paper says {claim}; L2 of s/s_max {l2:.3} against {limit:.3} ({yard}): {}{why}.",
+                "- {}: the paper says {claim}; L2 of s/s_max {l2:.3} against {limit:.3} ({yard}): {}{at}{why}.",
                 c.label,
                 if within { "agrees" } else { "does not agree" }
             ));

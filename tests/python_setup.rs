@@ -30,6 +30,7 @@ fn pyenv_gives_every_script_its_imports() {
         "benches/bench_cfd.py",
         "benches/bench_case1.py",
         "benches/compare_runs.py",
+        "benches/bed_motion.py",
         "benches/peers/liggghts/deep_bed.py",
     ] {
         let o = Command::new(&py)

@@ -472,8 +472,8 @@ pub fn write(
             let why = match st.inequality {
                 Some(i) if !within && !i.holds => format!(
                     "; inequality (30) fails for it ({:.2} s against {:.2} s{}): by its end the \
-                     inflow had brought at most {:.0} of the {:.0} grains on the roof, so its form \
-                     is still mostly its reworked initial bed, a likely reason",
+                     inflow had brought at most {:.0} of the {:.0} grains on the roof, so {}, a \
+                     likely reason",
                     i.t_c_s,
                     i.lambda_n_t_n_s,
                     r.t0_s
@@ -482,7 +482,12 @@ pub fn write(
                             ", as the paper's own {t0:.1} s does"
                         )),
                     c.inflow_per_s * c.t_end_s,
-                    c.n_c
+                    c.n_c,
+                    if c.h0_m > 0.0 {
+                        "its form is still mostly its reworked initial bed"
+                    } else {
+                        "the roof has not yet received the storm's grains"
+                    }
                 ),
                 _ if within => String::new(),
                 // A form still changing at its cap is not yet the stable form.

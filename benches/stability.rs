@@ -124,6 +124,13 @@ fn main() {
         .map(|s| s.split(',').map(String::from).collect())
         .unwrap_or_else(|| vec!["dem".into(), "cfd".into(), "coupling".into()]);
     std::fs::create_dir_all(&out).unwrap();
+    // `--chart-only`: the whole map's chart re-drawn from the three axes' committed CSVs (after
+    // one axis was re-made alone with `--axes`), running nothing.
+    if args.iter().any(|a| a == "--chart-only") {
+        map_chart(&map_from_csvs(&out), &out);
+        println!("wrote {}", out.join("stability-map.png").display());
+        return;
+    }
     let t0 = std::time::Instant::now();
     let mut map = vec![];
     if axes.iter().any(|a| a == "dem") {
@@ -179,6 +186,87 @@ const CLASSES: [&str; 5] = [
     "physical failure (drag law)",
     "false alarm of a detector",
 ];
+
+/// The records of one axis' CSV (comment lines skipped, the header read by name).
+fn csv_rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .flexible(true)
+        .from_path(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// The map's points from stability-dem.csv, stability-cfd.csv and stability-coupling.csv, with
+/// the rows and classes a live run gives them.
+fn map_from_csvs(out: &std::path::Path) -> Vec<MapPoint> {
+    let mut map = vec![];
+    // DEM: dt_over_tr, case, outcome, detail, steps, quiet, stage_refuses. Files written before
+    // the case label was quoted split it at its commas: it is what lies between the first
+    // field and the last five.
+    let (_, rows) = csv_rows(&out.join("stability-dem.csv"));
+    for f in rows {
+        let n = f.len();
+        let class = match f[n - 5].as_str() {
+            "rest" => 0,
+            "detected" => 1,
+            _ => 2,
+        };
+        map.push(MapPoint {
+            row: format!("DEM dt/T_R, {}", f[1..n - 5].join(", ")),
+            x: f[0].parse().unwrap(),
+            class,
+        });
+    }
+    let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
+    let (h, rows) = csv_rows(&out.join("stability-cfd.csv"));
+    let (start, cfl, outcome) = (col(&h, "start"), col(&h, "cfl_max"), col(&h, "outcome"));
+    for f in rows {
+        let class = match f[outcome].as_str() {
+            "stable" => 0,
+            o if o.starts_with("detected") => 1,
+            _ => 2,
+        };
+        map.push(MapPoint {
+            row: format!("CFD CFL ({})", f[start]),
+            x: f[cfl].parse().unwrap(),
+            class,
+        });
+    }
+    let (h, rows) = csv_rows(&out.join("stability-coupling.csv"));
+    let (axis, value, drag, outcome) = (
+        col(&h, "axis"),
+        col(&h, "value"),
+        col(&h, "drag"),
+        col(&h, "outcome"),
+    );
+    for f in rows {
+        let class = match f[outcome].as_str() {
+            "stable" => 0,
+            "detected" => 1,
+            "wrong (undetected)" => 2,
+            "physical" => 3,
+            _ => 4,
+        };
+        let row = match f[axis].as_str() {
+            "alpha_min" => format!("alpha_min, {} drag", f[drag]),
+            "alpha_min_fine" => format!("alpha_min, 2 mm cells, {} drag", f[drag]),
+            "coupling_interval" => "DEM steps per CFD step".into(),
+            _ => format!("U / U_mf, {} drag", f[drag]),
+        };
+        map.push(MapPoint {
+            row,
+            x: f[value].parse().unwrap(),
+            class,
+        });
+    }
+    map
+}
 
 /// All axes in one chart: a row per axis, x = log10 of its parameter.
 fn map_chart(map: &[MapPoint], out: &std::path::Path) {
@@ -317,7 +405,7 @@ fn dem_axis(out: &std::path::Path) -> Vec<MapPoint> {
             };
             eprintln!("dt/T_R {f}, {}: {name} ({detail})", case.label());
             csv += &format!(
-                "{f},{},{name},{detail},{steps},{quiet},{refuses}\n",
+                "{f},\"{}\",{name},\"{detail}\",{steps},{quiet},{refuses}\n",
                 case.label()
             );
             md += &format!(

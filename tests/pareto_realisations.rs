@@ -101,9 +101,13 @@ fn a_setting_apart_from_its_seeds_is_told_and_one_among_them_is_not() {
         "{md}"
     );
     assert!(
-        md.contains("8 of 9 pairs across within it in L2, 8 of 9 in the largest bin: not met"),
+        md.contains("8 of 9 pairs across within it in L2, 8 of 9 in the largest bin, not met"),
         "{md}"
     );
+    // Per run: of the reference setting's, 1.02 and 1.04 lie within 0.04 of every other run
+    // (1.00 is 0.05 from 1.05); of the other's, 1.01 and 1.03.
+    assert!(md.contains("2 of 3 (`base-seed2`, `base-seed3`)"), "{md}");
+    assert!(md.contains("2 of 3 (`explicit`, `explicit-seed2`)"), "{md}");
     assert!(
         md.contains("| within the reference setting | 3 | 0.027 | 0.020 - 0.040 |"),
         "{md}"

@@ -133,24 +133,51 @@ pub fn section(rows: &[PointFigures]) -> String {
             let min_p = if a.len() == b.len() { 2.0 } else { 1.0 } / splits as f64;
             // Issue 27 as written: every run of one setting against every run of the other, no
             // further apart than the yardstick setting's seeds are from one another.
-            let test = |yard: &[(f64, f64)], name: &str| {
-                let (l2, bin) = yard
-                    .iter()
-                    .fold((0.0f64, 0.0f64), |m, p| (m.0.max(p.0), m.1.max(p.1)));
-                let in_l2 = cross.iter().filter(|p| p.0 <= l2).count();
-                let in_bin = cross.iter().filter(|p| p.1 <= bin).count();
-                format!(
-                    "with {name}'s seeds as the yardstick (L2 {l2:.3}, largest bin {bin:.3}): \
+            // `tested` are the runs held to the yardstick, `tested_first` whether they are the
+            // first index of `cross` (a x b, a outer).
+            let test =
+                |yard: &[(f64, f64)], name: &str, tested: &[&PointFigures], tested_first: bool| {
+                    let (l2, bin) = yard
+                        .iter()
+                        .fold((0.0f64, 0.0f64), |m, p| (m.0.max(p.0), m.1.max(p.1)));
+                    let in_l2 = cross.iter().filter(|p| p.0 <= l2).count();
+                    let in_bin = cross.iter().filter(|p| p.1 <= bin).count();
+                    // A run meets the test when it is within the yardstick of every run of the
+                    // other setting, in both measures.
+                    let meets: Vec<String> = tested
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| {
+                            cross.iter().enumerate().all(|(k, p)| {
+                                let mine = if tested_first {
+                                    k / b.len()
+                                } else {
+                                    k % b.len()
+                                };
+                                mine != *i || (p.0 <= l2 && p.1 <= bin)
+                            })
+                        })
+                        .map(|(_, r)| format!("`{}`", r.id))
+                        .collect();
+                    format!(
+                        "with {name}'s seeds as the yardstick (L2 {l2:.3}, largest bin {bin:.3}): \
                      {in_l2} of {n} pairs across within it in L2, {in_bin} of {n} in the \
-                     largest bin: {}",
-                    if in_l2 == cross.len() && in_bin == cross.len() {
-                        "met"
-                    } else {
-                        "not met"
-                    },
-                    n = cross.len()
-                )
-            };
+                     largest bin, {}; runs within it from every run of {name}: {} of {}{}",
+                        if in_l2 == cross.len() && in_bin == cross.len() {
+                            "met"
+                        } else {
+                            "not met"
+                        },
+                        meets.len(),
+                        tested.len(),
+                        if meets.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" ({})", meets.join(", "))
+                        },
+                        n = cross.len()
+                    )
+                };
             let ids = |g: &[&PointFigures]| {
                 g.iter()
                     .map(|r| format!("`{}`", r.id))
@@ -205,8 +232,8 @@ pub fn section(rows: &[PointFigures]) -> String {
                  - Issue 27's test as written (each run of one setting no further from each run of \
                  the other than the yardstick's seeds are from one another), {}; {}.",
                 runs.len(),
-                test(&wb, &label(sb)),
-                test(&wa, &label(sa)),
+                test(&wb, &label(sb), a, true),
+                test(&wa, &label(sa), b, false),
             );
         }
     }

@@ -303,11 +303,12 @@ fn paper(
             }
         }
     };
+    let appendix = paper_compensation::section(&read, &fits);
     let inputs = ReportInputs {
         scatter,
         missing: &missing,
         sources: &sources,
-        compensation: &fits,
+        appendix: &appendix,
     };
     let r = write(&read, &rows, &inputs, title, output).map_err(StageError::bad_input)?;
     for f in &r.files {

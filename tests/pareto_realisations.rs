@@ -3,8 +3,7 @@
 //! whose L2 differences are the differences of their levels.
 
 use snowdrift::pareto::accuracy::Profile;
-use snowdrift::pareto::compare::PointFigures;
-use snowdrift::pareto::realisations::{permutation_test, section};
+use snowdrift::pareto::realisations::{permutation_test, section, Run};
 
 #[test]
 fn permutation_test_against_hand_counts() {
@@ -32,36 +31,20 @@ fn permutation_test_against_hand_counts() {
     assert!(dobs.abs() < 1e-12 && (p - 1.0).abs() < 1e-12);
 }
 
-fn point(id: &str, change: &str, level: f64) -> PointFigures {
+/// (id, change, a flat profile at `level`): L2 and largest bin between two of them are the
+/// difference of their levels.
+fn point(id: &str, change: &str, level: f64) -> (String, String, Profile) {
     let x: Vec<f64> = (0..10).map(|j| 0.05 + 0.3 * j as f64).collect();
-    PointFigures {
-        id: id.into(),
-        knob: if change.contains("particles.seed") {
-            "noise (bed seed)".into()
-        } else {
-            "defaults".into()
-        },
-        change: change.into(),
-        status: "finished (recorded)".into(),
-        profile: Some(Profile {
-            x_over_h: x.clone(),
-            s_over_sd: vec![level; x.len()],
-            peak_x_over_h: x[0],
-            peak_s_over_sd: level,
-        }),
-        t_end_s: 3.0,
-        t_stable_s: None,
-        final_change: None,
-        bare_length_h: 0.0,
-        end_s_over_sd: level,
-        grains_on_roof: 1.0,
-        wall_per_sim_s: None,
-        dem_share: None,
-        diff_ref: None,
-    }
+    let profile = Profile {
+        x_over_h: x.clone(),
+        s_over_sd: vec![level; x.len()],
+        peak_x_over_h: x[0],
+        peak_s_over_sd: level,
+    };
+    (id.into(), change.into(), profile)
 }
 
-fn study(other: [f64; 3]) -> Vec<PointFigures> {
+fn study(other: [f64; 3]) -> Vec<(String, String, Profile)> {
     let e = "dem.damping = \"explicit\"";
     vec![
         point("base", "", 1.00),
@@ -83,18 +66,29 @@ fn study(other: [f64; 3]) -> Vec<PointFigures> {
     ]
 }
 
+fn runs(points: &[(String, String, Profile)]) -> Vec<Run<'_>> {
+    points
+        .iter()
+        .map(|(id, change, profile)| Run {
+            id,
+            change,
+            profile,
+        })
+        .collect()
+}
+
 #[test]
 fn a_setting_apart_from_its_seeds_is_told_and_one_among_them_is_not() {
     // Levels 1.50-1.54 against 1.00-1.04: every split but the true one (and its mirror) mixes
     // the groups, so p = 2/20 = 0.1, the smallest 3 + 3 runs can give.
-    let md = section(&study([1.50, 1.52, 1.54]));
+    let md = section(&runs(&study([1.50, 1.52, 1.54])));
     println!("{md}");
     assert!(md.contains("Realisations: 3 (`base`, `base-seed2`, `base-seed3`) and 3 (`explicit`, `explicit-seed2`, `explicit-seed3`)"), "{md}");
     assert!(!md.contains("net-v1"), "{md}");
     assert!(md.contains("p = 0.10 (the smallest this design can give is 0.10): the setting's effect is distinguishable from the bed seed's (at the 10 % level)"), "{md}");
     // Interleaved levels: across differences 0.01-0.05, within 0.02-0.04; 8 of the 9 pairs
     // across lie within 0.04 (only 1.00 against 1.05 does not).
-    let md = section(&study([1.01, 1.03, 1.05]));
+    let md = section(&runs(&study([1.01, 1.03, 1.05])));
     println!("{md}");
     assert!(
         md.contains("the setting's effect is not distinguishable from the bed seed's."),
@@ -114,13 +108,13 @@ fn a_setting_apart_from_its_seeds_is_told_and_one_among_them_is_not() {
     );
     // Two seeds each: the design cannot reach 10 %, and says so.
     let mut two = study([1.50, 1.52, 1.54]);
-    two.retain(|r| !r.id.ends_with("seed3"));
-    let md = section(&two);
+    two.retain(|r| !r.0.ends_with("seed3"));
+    let md = section(&runs(&two));
     assert!(
         md.contains("too few seeds for this test to tell at the 10 % level"),
         "{md}"
     );
     // One seed of the second setting: no section.
-    two.retain(|r| r.id != "explicit-seed2");
-    assert!(section(&two).is_empty());
+    two.retain(|r| r.0 != "explicit-seed2");
+    assert!(section(&runs(&two)).is_empty());
 }

@@ -95,6 +95,21 @@ impl Profile {
     }
 
     /// Errors of this profile against `reference`.
+    /// (L2, largest bin difference) of s/S_d from `r` over their common bins.
+    pub fn difference(&self, r: &Profile) -> Option<(f64, f64)> {
+        let l2 = self.against(r).ok()?.l2_s_over_sd;
+        let max = self
+            .x_over_h
+            .iter()
+            .zip(&self.s_over_sd)
+            .filter_map(|(x, s)| {
+                let j = r.x_over_h.iter().position(|c| (c - x).abs() < 1e-6)?;
+                Some((s - r.s_over_sd[j]).abs())
+            })
+            .fold(0.0, f64::max);
+        Some((l2, max))
+    }
+
     pub fn against(&self, reference: &Profile) -> Result<Accuracy, String> {
         let mut sum = 0.0;
         let mut bins = 0;

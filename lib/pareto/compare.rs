@@ -83,17 +83,7 @@ pub fn bare_length_h(p: &Profile) -> f64 {
 
 /// (L2, largest bin difference) of `p` from `r` over their common bins.
 pub fn difference(p: &Profile, r: &Profile) -> Option<(f64, f64)> {
-    let l2 = p.against(r).ok()?.l2_s_over_sd;
-    let max = p
-        .x_over_h
-        .iter()
-        .zip(&p.s_over_sd)
-        .filter_map(|(x, s)| {
-            let j = r.x_over_h.iter().position(|c| (c - x).abs() < 1e-6)?;
-            Some((s - r.s_over_sd[j]).abs())
-        })
-        .fold(0.0, f64::max);
-    Some((l2, max))
+    p.difference(r)
 }
 
 /// Read every point of `plan` from `sweep`, or from its record under `records` (a report
@@ -328,7 +318,18 @@ pub fn markdown(plan: &ParetoPlan, rows: &[PointFigures], title: &str) -> String
         }
     }
     s.push_str(&pairwise(rows));
-    s.push_str(&super::realisations::section(rows));
+    let runs: Vec<super::realisations::Run> = rows
+        .iter()
+        .filter(|r| r.status.starts_with("finished"))
+        .filter_map(|r| {
+            Some(super::realisations::Run {
+                id: &r.id,
+                change: &r.change,
+                profile: r.profile.as_ref()?,
+            })
+        })
+        .collect();
+    s.push_str(&super::realisations::section(&runs));
     let _ = writeln!(
         s,
         "\nBare: leading bins with s/S_d < {BARE_S_OVER_SD}. End s/S_d: the last bins before the \

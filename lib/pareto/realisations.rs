@@ -14,8 +14,17 @@
 //! - issue 27's own test as written is reported beside it: each realisation of the second
 //!   setting against each of the first, no further than the first's seeds from one another.
 
-use super::compare::{difference, PointFigures};
+use super::accuracy::Profile;
 use std::fmt::Write;
+
+/// One finished run of a study, as the comparison sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct Run<'a> {
+    pub id: &'a str,
+    /// The keys it sets, "key = value, ..." (the bed seed among them, if any).
+    pub change: &'a str,
+    pub profile: &'a Profile,
+}
 
 /// The setting of a point: its change without the bed seed.
 fn setting(change: &str) -> String {
@@ -26,14 +35,11 @@ fn setting(change: &str) -> String {
         .join(", ")
 }
 
-/// Finished points with a profile, grouped by setting in plan order; groups of two or more.
-fn groups(rows: &[PointFigures]) -> Vec<(String, Vec<&PointFigures>)> {
-    let mut gs: Vec<(String, Vec<&PointFigures>)> = vec![];
-    for r in rows
-        .iter()
-        .filter(|r| r.status.starts_with("finished") && r.profile.is_some())
-    {
-        let s = setting(&r.change);
+/// Runs grouped by setting in the given order; groups of two or more.
+fn groups<'r, 'a>(rows: &'r [Run<'a>]) -> Vec<(String, Vec<&'r Run<'a>>)> {
+    let mut gs: Vec<(String, Vec<&Run>)> = vec![];
+    for r in rows {
+        let s = setting(r.change);
         match gs.iter_mut().find(|g| g.0 == s) {
             Some(g) => g.1.push(r),
             None => gs.push((s, vec![r])),
@@ -89,14 +95,15 @@ fn label(s: &str) -> String {
 }
 
 /// The report's section for every two settings with two or more realisations (empty if none).
-pub fn section(rows: &[PointFigures]) -> String {
+pub fn section(rows: &[Run]) -> String {
     let gs = groups(rows);
     let mut s = String::new();
     for (ia, (sa, a)) in gs.iter().enumerate() {
         for (sb, b) in &gs[ia + 1..] {
-            let runs: Vec<&PointFigures> = a.iter().chain(b.iter()).copied().collect();
-            let diff = |x: &PointFigures, y: &PointFigures| {
-                difference(x.profile.as_ref().unwrap(), y.profile.as_ref().unwrap())
+            let runs: Vec<&Run> = a.iter().chain(b.iter()).copied().collect();
+            let diff = |x: &Run, y: &Run| {
+                x.profile
+                    .difference(y.profile)
                     .unwrap_or((f64::NAN, f64::NAN))
             };
             let d: Vec<Vec<f64>> = runs
@@ -106,7 +113,7 @@ pub fn section(rows: &[PointFigures]) -> String {
             if d.iter().flatten().any(|v| !v.is_finite()) {
                 continue;
             }
-            let pairs = |g: &[&PointFigures]| -> Vec<(f64, f64)> {
+            let pairs = |g: &[&Run]| -> Vec<(f64, f64)> {
                 let mut v = vec![];
                 for i in 0..g.len() {
                     for j in i + 1..g.len() {
@@ -135,50 +142,49 @@ pub fn section(rows: &[PointFigures]) -> String {
             // further apart than the yardstick setting's seeds are from one another.
             // `tested` are the runs held to the yardstick, `tested_first` whether they are the
             // first index of `cross` (a x b, a outer).
-            let test =
-                |yard: &[(f64, f64)], name: &str, tested: &[&PointFigures], tested_first: bool| {
-                    let (l2, bin) = yard
-                        .iter()
-                        .fold((0.0f64, 0.0f64), |m, p| (m.0.max(p.0), m.1.max(p.1)));
-                    let in_l2 = cross.iter().filter(|p| p.0 <= l2).count();
-                    let in_bin = cross.iter().filter(|p| p.1 <= bin).count();
-                    // A run meets the test when it is within the yardstick of every run of the
-                    // other setting, in both measures.
-                    let meets: Vec<String> = tested
-                        .iter()
-                        .enumerate()
-                        .filter(|(i, _)| {
-                            cross.iter().enumerate().all(|(k, p)| {
-                                let mine = if tested_first {
-                                    k / b.len()
-                                } else {
-                                    k % b.len()
-                                };
-                                mine != *i || (p.0 <= l2 && p.1 <= bin)
-                            })
+            let test = |yard: &[(f64, f64)], name: &str, tested: &[&Run], tested_first: bool| {
+                let (l2, bin) = yard
+                    .iter()
+                    .fold((0.0f64, 0.0f64), |m, p| (m.0.max(p.0), m.1.max(p.1)));
+                let in_l2 = cross.iter().filter(|p| p.0 <= l2).count();
+                let in_bin = cross.iter().filter(|p| p.1 <= bin).count();
+                // A run meets the test when it is within the yardstick of every run of the
+                // other setting, in both measures.
+                let meets: Vec<String> = tested
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| {
+                        cross.iter().enumerate().all(|(k, p)| {
+                            let mine = if tested_first {
+                                k / b.len()
+                            } else {
+                                k % b.len()
+                            };
+                            mine != *i || (p.0 <= l2 && p.1 <= bin)
                         })
-                        .map(|(_, r)| format!("`{}`", r.id))
-                        .collect();
-                    format!(
-                        "with {name}'s seeds as the yardstick (L2 {l2:.3}, largest bin {bin:.3}): \
+                    })
+                    .map(|(_, r)| format!("`{}`", r.id))
+                    .collect();
+                format!(
+                    "with {name}'s seeds as the yardstick (L2 {l2:.3}, largest bin {bin:.3}): \
                      {in_l2} of {n} pairs across within it in L2, {in_bin} of {n} in the \
                      largest bin, {}; runs within it from every run of {name}: {} of {}{}",
-                        if in_l2 == cross.len() && in_bin == cross.len() {
-                            "met"
-                        } else {
-                            "not met"
-                        },
-                        meets.len(),
-                        tested.len(),
-                        if meets.is_empty() {
-                            String::new()
-                        } else {
-                            format!(" ({})", meets.join(", "))
-                        },
-                        n = cross.len()
-                    )
-                };
-            let ids = |g: &[&PointFigures]| {
+                    if in_l2 == cross.len() && in_bin == cross.len() {
+                        "met"
+                    } else {
+                        "not met"
+                    },
+                    meets.len(),
+                    tested.len(),
+                    if meets.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", meets.join(", "))
+                    },
+                    n = cross.len()
+                )
+            };
+            let ids = |g: &[&Run]| {
                 g.iter()
                     .map(|r| format!("`{}`", r.id))
                     .collect::<Vec<_>>()

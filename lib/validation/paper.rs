@@ -8,7 +8,6 @@
 //! and the inflow-only cases have no initial depth to scale by). T_N is Eq. (27) for Case 1's
 //! storm, 100 mm in 24 h (`calibration::scenario`), with n_tN from Case 1's bed (n0 / h0).
 
-use super::paper_compensation::CompensationFit;
 use crate::calibration::equations::{inequality_30, lambda_n, t_n, Inequality30};
 use crate::calibration::scenario::Snowfall;
 use crate::diagnostics::window_mean;
@@ -324,8 +323,9 @@ pub struct ReportInputs<'a> {
     pub missing: &'a [String],
     /// Where the figures of cases not read from their chain came from (their records).
     pub sources: &'a [String],
-    /// The Eq. (34) fits the wind compensation is judged with (none: no such section).
-    pub compensation: &'a [CompensationFit],
+    /// Sections written after the verdicts (the wind compensation's,
+    /// `paper_compensation::section`), markdown.
+    pub appendix: &'a str,
 }
 
 /// Write report.md, cases.csv, fig11 and fig12 into `out`. `cases` must hold Case 1.
@@ -340,7 +340,7 @@ pub fn write(
         scatter,
         missing,
         sources,
-        compensation,
+        appendix,
     } = *inputs;
     let case1 = cases
         .iter()
@@ -545,7 +545,7 @@ pub fn write(
     md.push_str("\n## Verdicts\n\n");
     md.push_str(&verdicts.join("\n"));
     md.push('\n');
-    md.push_str(&super::paper_compensation::section(cases, compensation));
+    md.push_str(appendix);
     if !sources.is_empty() {
         md.push_str(
             "\n## Cases read from their records\n\nTheir chains' folders are not on this machine; \

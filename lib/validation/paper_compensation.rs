@@ -15,7 +15,8 @@
 //!
 //! The band is two standard errors of the fitted ln v (`PowerLawFit::speed_band`): the fit's
 //! uncertainty. A paper speed inside it agrees. Rates are rescaled from Table 3's 0.011 m slab
-//! to the sweep's own span (calibration.toml `span_m`).
+//! to the sweep's own span (calibration.toml `span_m`). `snowdrift-validate paper` appends the
+//! section to the report (`paper::ReportInputs::appendix`).
 
 use super::paper::{CaseResult, TABLE3_SPAN_M};
 use crate::calibration::output::{CalibrationReport, CompensatedSpeed};

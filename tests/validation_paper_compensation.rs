@@ -163,3 +163,55 @@ fn case_2_is_judged_with_the_calibrations_target_and_its_band() {
     let e = load(&old).err().unwrap();
     assert!(e.contains("old.toml") && e.contains("span_m"), "{e}");
 }
+
+#[test]
+fn a_bad_calibration_file_is_refused_before_the_report_is_touched() {
+    let dir =
+        std::env::temp_dir().join(format!("snowdrift-compensation-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("report");
+    let run = |file: &Path| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_snowdrift-validate"))
+            .args(["paper", "--case"])
+            .arg(format!(
+                "{}={}",
+                scene("tsuchiya2002-cg2").display(),
+                dir.join("none").display()
+            ))
+            .arg("--compensation")
+            .arg(file)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let missing = dir.join("missing.toml");
+    let o = run(&missing);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("--compensation") && e.contains("missing.toml"),
+        "{e}"
+    );
+    // A calibration with no fit of a single input mode: named, and why.
+    let empty = dir.join("empty.toml");
+    std::fs::write(
+        &empty,
+        "fits_by_mode = []\nfailed_runs = []\nsweep = []\nruns = []\nspan_m = 0.02\n\
+         [scenario]\ndepth_rate_mm_per_h = 4.2\nparticles_per_m_depth = 1.27e6\nn_tn_per_s = 1.5\n\
+         [scenario.snowfall]\nkind = \"duration\"\ndepth_m = 0.1\nduration_s = 86400.0\n",
+    )
+    .unwrap();
+    let o = run(&empty);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("empty.toml") && e.contains("no Eq. (34) fit"),
+        "{e}"
+    );
+    assert!(
+        !out.exists(),
+        "the report folder was written before the refusal"
+    );
+}

@@ -142,23 +142,10 @@ fn main() {
     if axes.iter().any(|a| a == "coupling") {
         let (_, rows) = coupling_map::run(&out);
         for r in rows {
-            let class = match r.outcome.as_str() {
-                "stable" => 0,
-                "detected" => 1,
-                "wrong (undetected)" => 2,
-                "physical" => 3,
-                _ => 4,
-            };
-            let row = match r.axis {
-                "alpha_min" => format!("alpha_min, {} drag", r.prm.drag),
-                "alpha_min_fine" => format!("alpha_min, 2 mm cells, {} drag", r.prm.drag),
-                "coupling_interval" => "DEM steps per CFD step".into(),
-                _ => format!("U / U_mf, {} drag", r.prm.drag),
-            };
             map.push(MapPoint {
-                row,
+                row: coupling_row(r.axis, &r.prm.drag),
                 x: r.value,
-                class,
+                class: coupling_class(&r.outcome),
             });
         }
     }
@@ -186,6 +173,27 @@ const CLASSES: [&str; 5] = [
     "physical failure (drag law)",
     "false alarm of a detector",
 ];
+
+/// The map's class of a coupled point's outcome (see [`CLASSES`]).
+fn coupling_class(outcome: &str) -> usize {
+    match outcome {
+        "stable" => 0,
+        "detected" => 1,
+        "wrong (undetected)" => 2,
+        "physical" => 3,
+        _ => 4,
+    }
+}
+
+/// The map's row of a coupled point's axis and drag law.
+fn coupling_row(axis: &str, drag: &str) -> String {
+    match axis {
+        "alpha_min" => format!("alpha_min, {drag} drag"),
+        "alpha_min_fine" => format!("alpha_min, 2 mm cells, {drag} drag"),
+        "coupling_interval" => "DEM steps per CFD step".into(),
+        _ => format!("U / U_mf, {drag} drag"),
+    }
+}
 
 /// The records of one axis' CSV (comment lines skipped, the header read by name).
 fn csv_rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -246,23 +254,10 @@ fn map_from_csvs(out: &std::path::Path) -> Vec<MapPoint> {
         col(&h, "outcome"),
     );
     for f in rows {
-        let class = match f[outcome].as_str() {
-            "stable" => 0,
-            "detected" => 1,
-            "wrong (undetected)" => 2,
-            "physical" => 3,
-            _ => 4,
-        };
-        let row = match f[axis].as_str() {
-            "alpha_min" => format!("alpha_min, {} drag", f[drag]),
-            "alpha_min_fine" => format!("alpha_min, 2 mm cells, {} drag", f[drag]),
-            "coupling_interval" => "DEM steps per CFD step".into(),
-            _ => format!("U / U_mf, {} drag", f[drag]),
-        };
         map.push(MapPoint {
-            row,
+            row: coupling_row(&f[axis], &f[drag]),
             x: f[value].parse().unwrap(),
-            class,
+            class: coupling_class(&f[outcome]),
         });
     }
     map

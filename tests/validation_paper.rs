@@ -157,18 +157,19 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
          0.25,100,5,0,105\n0.5,180,20,0,200\n",
     )
     .unwrap();
-    let e = CaseResult::read(&p("zhao2016-case4-cg2"), &going)
-        .err()
-        .unwrap();
+    let refused = || {
+        CaseResult::read(&p("zhao2016-case4-cg2"), &going)
+            .err()
+            .unwrap()
+    };
+    let e = refused();
     assert!(
         e.contains("coupled run not finished: reached t = 0.500 s of 100.00 s"),
         "{e}"
     );
     assert!(e.contains("180 on the roof, 20 airborne"), "{e}");
     std::fs::write(going.join("run/done"), "").unwrap();
-    let e = CaseResult::read(&p("zhao2016-case4-cg2"), &going)
-        .err()
-        .unwrap();
+    let e = refused();
     assert!(
         e.contains("ran to t = 0.50 s but left no drift to profile"),
         "{e}"

@@ -171,8 +171,9 @@ fn a_bad_calibration_file_is_refused_before_the_report_is_touched() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("report");
-    let run = |file: &Path| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_snowdrift-validate"))
+    // The stderr of a run that must be refused with exit 2.
+    let refused = |file: &Path| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_snowdrift-validate"))
             .args(["paper", "--case"])
             .arg(format!(
                 "{}={}",
@@ -184,12 +185,13 @@ fn a_bad_calibration_file_is_refused_before_the_report_is_touched() {
             .arg("-o")
             .arg(&out)
             .output()
-            .unwrap()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(2), "{e}");
+        e
     };
     let missing = dir.join("missing.toml");
-    let o = run(&missing);
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{e}");
+    let e = refused(&missing);
     assert!(
         e.contains("--compensation") && e.contains("missing.toml"),
         "{e}"
@@ -203,9 +205,7 @@ fn a_bad_calibration_file_is_refused_before_the_report_is_touched() {
          [scenario.snowfall]\nkind = \"duration\"\ndepth_m = 0.1\nduration_s = 86400.0\n",
     )
     .unwrap();
-    let o = run(&empty);
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{e}");
+    let e = refused(&empty);
     assert!(
         e.contains("empty.toml") && e.contains("no Eq. (34) fit"),
         "{e}"

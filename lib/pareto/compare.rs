@@ -81,11 +81,6 @@ pub fn bare_length_h(p: &Profile) -> f64 {
     n as f64 * w
 }
 
-/// (L2, largest bin difference) of `p` from `r` over their common bins.
-pub fn difference(p: &Profile, r: &Profile) -> Option<(f64, f64)> {
-    p.difference(r)
-}
-
 /// Read every point of `plan` from `sweep`, or from its record under `records` (a report
 /// folder written by [`write`]) where the sweep holds nothing of it; `count_span_m` is the slab
 /// the roof count is given for (Case 1's 0.011 m).
@@ -182,7 +177,7 @@ pub fn collect(
         .and_then(|r| r.profile.clone());
     if let Some(r) = reference {
         for row in &mut rows {
-            row.diff_ref = row.profile.as_ref().and_then(|p| difference(p, &r));
+            row.diff_ref = row.profile.as_ref().and_then(|p| p.difference(&r));
         }
     }
     rows
@@ -431,7 +426,8 @@ pub fn pairwise(rows: &[PointFigures]) -> String {
             let cell = if a == b {
                 "-".to_string()
             } else {
-                difference(pa, pb).map_or("-".into(), |(l2, mx)| format!("{l2:.3} / {mx:.3}"))
+                pa.difference(pb)
+                    .map_or("-".into(), |(l2, mx)| format!("{l2:.3} / {mx:.3}"))
             };
             let _ = write!(s, " {cell} |");
         }

@@ -101,32 +101,31 @@ pub fn section(rows: &[Run]) -> String {
     for (ia, (sa, a)) in gs.iter().enumerate() {
         for (sb, b) in &gs[ia + 1..] {
             let runs: Vec<&Run> = a.iter().chain(b.iter()).copied().collect();
-            let diff = |x: &Run, y: &Run| {
-                x.profile
-                    .difference(y.profile)
-                    .unwrap_or((f64::NAN, f64::NAN))
-            };
-            let d: Vec<Vec<f64>> = runs
+            // Every pair's (L2, largest bin) once; a's runs first, then b's.
+            let Some(m) = runs
                 .iter()
-                .map(|x| runs.iter().map(|y| diff(x, y).0).collect())
-                .collect();
-            if d.iter().flatten().any(|v| !v.is_finite()) {
+                .map(|x| {
+                    runs.iter()
+                        .map(|y| x.profile.difference(y.profile).filter(|d| d.0.is_finite()))
+                        .collect::<Option<Vec<_>>>()
+                })
+                .collect::<Option<Vec<_>>>()
+            else {
                 continue;
-            }
-            let pairs = |g: &[&Run]| -> Vec<(f64, f64)> {
-                let mut v = vec![];
-                for i in 0..g.len() {
-                    for j in i + 1..g.len() {
-                        v.push(diff(g[i], g[j]));
-                    }
-                }
-                v
             };
-            let (wa, wb) = (pairs(a), pairs(b));
-            let cross: Vec<(f64, f64)> = a
-                .iter()
-                .flat_map(|x| b.iter().map(move |y| (x, y)))
-                .map(|(x, y)| diff(x, y))
+            let d: Vec<Vec<f64>> = m.iter().map(|r| r.iter().map(|p| p.0).collect()).collect();
+            let na = a.len();
+            let within = |lo: usize, hi: usize| -> Vec<(f64, f64)> {
+                (lo..hi)
+                    .flat_map(|i| (i + 1..hi).map(move |j| (i, j)))
+                    .map(|(i, j)| m[i][j])
+                    .collect()
+            };
+            let (wa, wb) = (within(0, na), within(na, runs.len()));
+            // a x b, a outer: index k is (k / b.len(), k % b.len()).
+            let cross: Vec<(f64, f64)> = (0..na)
+                .flat_map(|i| (na..runs.len()).map(move |j| (i, j)))
+                .map(|(i, j)| m[i][j])
                 .collect();
             let mean = |v: &[(f64, f64)]| v.iter().map(|p| p.0).sum::<f64>() / v.len() as f64;
             let range = |v: &[(f64, f64)], k: usize| {

@@ -239,22 +239,11 @@ impl CaseResult {
         super::judge::slope(&x, &y)
     }
 
-    /// (L2, largest bin) of s/s_max against `other` over the bins they share.
-    pub fn shape_difference(&self, other: &CaseResult) -> Option<(f64, f64)> {
-        let (mut sum, mut n, mut max) = (0.0, 0usize, 0.0f64);
-        for (x, s) in self.x_over_h.iter().zip(&self.s_over_smax) {
-            if let Some(j) = other.x_over_h.iter().position(|c| (c - x).abs() < 1e-6) {
-                let d = s - other.s_over_smax[j];
-                sum += d * d;
-                n += 1;
-                max = max.max(d.abs());
-            }
-        }
-        (n > 0).then(|| ((sum / n as f64).sqrt(), max))
-    }
-
-    /// Where s/s_max differs most from `other`'s: (x/H of the bin, this minus other).
-    pub fn largest_difference_at(&self, other: &CaseResult) -> Option<(f64, f64)> {
+    /// (x/H, this s/s_max minus `other`'s) over the bins they share.
+    fn bin_differences<'a>(
+        &'a self,
+        other: &'a CaseResult,
+    ) -> impl Iterator<Item = (f64, f64)> + 'a {
         self.x_over_h
             .iter()
             .zip(&self.s_over_smax)
@@ -262,6 +251,22 @@ impl CaseResult {
                 let j = other.x_over_h.iter().position(|c| (c - x).abs() < 1e-6)?;
                 Some((*x, s - other.s_over_smax[j]))
             })
+    }
+
+    /// (L2, largest bin) of s/s_max against `other` over the bins they share.
+    pub fn shape_difference(&self, other: &CaseResult) -> Option<(f64, f64)> {
+        let (mut sum, mut n, mut max) = (0.0, 0usize, 0.0f64);
+        for (_, d) in self.bin_differences(other) {
+            sum += d * d;
+            n += 1;
+            max = max.max(d.abs());
+        }
+        (n > 0).then(|| ((sum / n as f64).sqrt(), max))
+    }
+
+    /// Where s/s_max differs most from `other`'s: (x/H of the bin, this minus other).
+    pub fn largest_difference_at(&self, other: &CaseResult) -> Option<(f64, f64)> {
+        self.bin_differences(other)
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
     }
 }

@@ -110,6 +110,25 @@ fn rate_in(f: &CompensationFit, c: &CaseResult) -> f64 {
     c.inflow_per_s * f.span_m / TABLE3_SPAN_M
 }
 
+/// What the two case runs themselves measured: `c`'s mean particle energy against
+/// `reference`'s, the ratio to `digits` decimals (empty when either is missing).
+fn runs_sentence(c: &CaseResult, reference: Option<&CaseResult>, digits: usize) -> String {
+    match reference {
+        Some(r) if c.mean_ke_j > 0.0 && r.mean_ke_j > 0.0 => format!(
+            " The runs themselves: {} at {:.0} m/s ended with a mean particle energy {:.3e} J, \
+             {:.digits$} times {}'s {:.3e} J at {:.0} m/s.",
+            c.label,
+            c.inlet_speed_m_s,
+            c.mean_ke_j,
+            c.mean_ke_j / r.mean_ke_j,
+            r.label,
+            r.mean_ke_j,
+            r.inlet_speed_m_s
+        ),
+        _ => String::new(),
+    }
+}
+
 /// Case 4 keeps Case 3's energy: v_4 = v_3 (n_4 / n_3)^c.
 fn keep_other_case(c: &CaseResult, reference: &CaseResult, f: &CompensationFit) -> Compensation {
     let (n, n_ref) = (rate_in(f, c), rate_in(f, reference));
@@ -131,21 +150,7 @@ fn keep_other_case(c: &CaseResult, reference: &CaseResult, f: &CompensationFit) 
     } else {
         "the fit's rate dependence does not carry the paper's change of speed".to_string()
     };
-    let runs = if c.mean_ke_j > 0.0 && reference.mean_ke_j > 0.0 {
-        format!(
-            " The two runs themselves: {} at {:.0} m/s ended with a mean particle energy {:.3e} J, \
-             {:.3} times {}'s {:.3e} J at {:.0} m/s.",
-            c.label,
-            c.inlet_speed_m_s,
-            c.mean_ke_j,
-            c.mean_ke_j / reference.mean_ke_j,
-            reference.label,
-            reference.mean_ke_j,
-            reference.inlet_speed_m_s
-        )
-    } else {
-        String::new()
-    };
+    let runs = runs_sentence(c, Some(reference), 3);
     let verdict = format!(
         "- {}: keeping {}'s mean particle energy at {:.1} /s instead of {:.1} /s (per {:.3} m), the \
          input-mode-{} fit gives v_b {v:.1} m/s (2 standard errors: {lo:.1} - {hi:.1}) against \
@@ -218,20 +223,7 @@ fn keep_target(
         ));
     }
     let agrees = (lo..=hi).contains(&c.inlet_speed_m_s);
-    let runs = match case1 {
-        Some(r) if c.mean_ke_j > 0.0 && r.mean_ke_j > 0.0 => format!(
-            " The runs themselves: {} at {:.0} m/s ended with a mean particle energy {:.3e} J, \
-             {:.2} times {}'s {:.3e} J at {:.0} m/s.",
-            c.label,
-            c.inlet_speed_m_s,
-            c.mean_ke_j,
-            c.mean_ke_j / r.mean_ke_j,
-            r.label,
-            r.mean_ke_j,
-            r.inlet_speed_m_s
-        ),
-        _ => String::new(),
-    };
+    let runs = runs_sentence(c, case1, 2);
     let verdict = format!(
         "- {}: keeping the calibration's target energy {:.3e} J (its bed-plus-inflow stand-in for \
          Case 1, which has no inflow for the fit to place) at {n:.1} /s (per {:.3} m), the \

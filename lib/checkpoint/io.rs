@@ -1,20 +1,25 @@
-//! Dataset and attribute helpers: every dataset carries a `units` attribute; long arrays are
-//! chunked and compressed.
+//! Dataset and attribute helpers: every dataset carries a `units` attribute. Long integer arrays
+//! (ids, indices) are chunked and deflated; floating-point arrays are stored contiguous, because
+//! deflate shrinks particle states by only about 10 % and made writing a checkpoint ten times
+//! slower (`validation/benchmarks.md`, "Checkpoint writing").
 
 use hdf5::types::VarLenUnicode;
 use hdf5::{Group, H5Type, Result};
 use std::str::FromStr;
 
-/// Arrays longer than this are chunked and deflated (particle arrays); shorter ones stay contiguous.
+/// Integer arrays longer than this are chunked and deflated; shorter ones stay contiguous.
 const CHUNK_THRESHOLD: usize = 4096;
+/// Elements per chunk of a deflated integer array (512 KiB of u64): small chunks cost a filter
+/// call each.
+const CHUNK_ELEMENTS: usize = 65_536;
 
 fn write_1d<T: H5Type>(g: &Group, name: &str, data: &[T], units: &str) -> Result<()> {
     let builder = g.new_dataset_builder();
     let ds = if data.len() > CHUNK_THRESHOLD {
         builder
-            .chunk(CHUNK_THRESHOLD.min(data.len()))
+            .chunk(CHUNK_ELEMENTS.min(data.len()))
             .shuffle()
-            .deflate(4)
+            .deflate(1)
             .with_data(data)
             .create(name)?
     } else {
@@ -23,8 +28,13 @@ fn write_1d<T: H5Type>(g: &Group, name: &str, data: &[T], units: &str) -> Result
     write_attr_str(&ds, "units", units)
 }
 
+fn write_contiguous<T: H5Type>(g: &Group, name: &str, data: &[T], units: &str) -> Result<()> {
+    let ds = g.new_dataset_builder().with_data(data).create(name)?;
+    write_attr_str(&ds, "units", units)
+}
+
 pub fn write_f64(g: &Group, name: &str, data: &[f64], units: &str) -> Result<()> {
-    write_1d(g, name, data, units)
+    write_contiguous(g, name, data, units)
 }
 pub fn write_u64(g: &Group, name: &str, data: &[u64], units: &str) -> Result<()> {
     write_1d(g, name, data, units)
@@ -76,21 +86,11 @@ pub fn read_attr_f64(loc: &hdf5::Location, name: &str) -> Result<f64> {
     loc.attr(name)?.read_scalar::<f64>()
 }
 
-/// An (n, 3) dataset of vectors, chunked and deflated when long.
+/// An (n, 3) dataset of vectors, contiguous like every floating-point array.
 pub fn write_v3(g: &Group, name: &str, data: &[[f64; 3]], units: &str) -> Result<()> {
     let flat: Vec<f64> = data.iter().flatten().copied().collect();
     let arr = ndarray::Array2::from_shape_vec((data.len(), 3), flat).expect("n x 3");
-    let builder = g.new_dataset_builder();
-    let ds = if data.len() > CHUNK_THRESHOLD / 3 {
-        builder
-            .chunk((CHUNK_THRESHOLD / 3, 3))
-            .shuffle()
-            .deflate(4)
-            .with_data(&arr)
-            .create(name)?
-    } else {
-        builder.with_data(&arr).create(name)?
-    };
+    let ds = g.new_dataset_builder().with_data(&arr).create(name)?;
     write_attr_str(&ds, "units", units)
 }
 

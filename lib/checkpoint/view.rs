@@ -47,20 +47,8 @@ fn dataset<D: ndarray::Dimension>(
     arr: &ndarray::Array<f64, D>,
     units: &str,
 ) -> hdf5::Result<()> {
-    let ds = if arr.len() > 4096 {
-        // particle arrays: chunked along the first axis and deflated, as in the rest of the file
-        let mut chunk: Vec<usize> = arr.shape().to_vec();
-        let row = arr.len() / chunk[0];
-        chunk[0] = chunk[0].min((4096 / row).max(1));
-        g.new_dataset_builder()
-            .chunk(chunk)
-            .shuffle()
-            .deflate(4)
-            .with_data(arr)
-            .create(name)?
-    } else {
-        g.new_dataset_builder().with_data(arr).create(name)?
-    };
+    // contiguous, as every floating-point array of the file (checkpoint::io says why)
+    let ds = g.new_dataset_builder().with_data(arr).create(name)?;
     write_attr_str(&ds, "units", units)
 }
 

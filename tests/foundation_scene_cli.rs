@@ -98,6 +98,18 @@ fn unknown_model_name_lists_valid_names() {
 }
 
 #[test]
+fn unknown_turbulence_modulation_lists_valid_names() {
+    let d = tmpdir("modulation");
+    let text = quick_text().replace("[couple]", "[couple]\nturbulence_modulation = \"damping\"");
+    let (code, err) = run_mesh(&d, &text);
+    assert_eq!(code, 2, "stderr: {err}");
+    assert!(
+        err.contains("couple.turbulence_modulation") && err.contains("drag_sink"),
+        "{err}"
+    );
+}
+
+#[test]
 fn mesh_file_has_the_schema_and_h5dump_lists_it() {
     let d = tmpdir("schema");
     let (code, err) = run_mesh(&d, &quick_text());

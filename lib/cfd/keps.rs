@@ -14,6 +14,7 @@ use super::linear::Stencil;
 use super::solver::CfdSolver;
 use super::state::FlowState;
 use super::turbulence::wall::{shear_coefficient, wall_epsilon, wall_production};
+use super::turbulence::ModulationLaw;
 use super::turbulence::{KEpsClosure, TurbulenceModel};
 
 pub(crate) const K_MIN: f64 = 1e-12;
@@ -163,7 +164,7 @@ impl CfdSolver {
                 nu,
             );
             st.b[c] += ex * vol;
-            st.ap[c] += im * vol;
+            st.ap[c] += (im + self.particle_sink(s, c).1) * vol;
         }
         let re = relax_and_residual(&mut st, &s.eps, relax);
         let mut ee = std::mem::take(&mut s.eps);
@@ -204,7 +205,7 @@ impl CfdSolver {
             }
             let vol = self.grid.dx(c % nx) * self.grid.dz(c / nx);
             st.b[c] += self.w.pk[c] * vol;
-            st.ap[c] += sink_rate(self, s, c) * vol;
+            st.ap[c] += (sink_rate(self, s, c) + self.particle_sink(s, c).0) * vol;
         }
         let rk = relax_and_residual(st, &s.k, relax);
         let mut kk = std::mem::take(&mut s.k);
@@ -214,6 +215,24 @@ impl CfdSolver {
             .for_each(|(v, &sol)| *v = if sol { 0.0 } else { v.max(K_MIN) });
         s.k = kk;
         rk
+    }
+
+    /// The grains' implicit sink rates of k and epsilon in cell `c` [1/s]
+    /// (`turbulence::modulation`), from the mean drag coefficient on the cell's four faces.
+    pub(crate) fn particle_sink(&self, s: &FlowState, c: usize) -> (f64, f64) {
+        let m = self.settings.modulation;
+        if m.is_none() {
+            return (0.0, 0.0);
+        }
+        let nx = self.nx();
+        let (i, k) = (c % nx, c / nx);
+        let src = &s.source;
+        let beta = 0.25
+            * (src.u_beta[s.iu(i, k)]
+                + src.u_beta[s.iu(i + 1, k)]
+                + src.w_beta[s.iw(i, k)]
+                + src.w_beta[s.iw(i, k + 1)]);
+        m.rates(beta, self.fluid.rho)
     }
 
     /// nu_t = C_mu k^2 / epsilon with the closure's C_mu.

@@ -52,4 +52,4 @@ pub use error::CfdError;
 pub use inlet::AtmosphericInlet;
 pub use solver::{CfdSolver, Coupling, Fluid, Residuals, Settings, SteadyReport, StepReport};
 pub use state::{FlowState, MomentumSource};
-pub use turbulence::{Laminar, Turbulence};
+pub use turbulence::{Laminar, Turbulence, TurbulenceModulation};

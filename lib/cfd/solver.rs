@@ -7,7 +7,7 @@ use super::error::{first_non_finite, CfdError};
 use super::linear::{LineSolver, Stencil};
 use super::pressure::{MgSettings, MultigridPcg, PressureSystem, SolveStats};
 use super::state::FlowState;
-use super::turbulence::Turbulence;
+use super::turbulence::{Turbulence, TurbulenceModulation};
 use crate::mesh::Grid;
 
 /// Air properties (docs/design.md §3: rho 1.225 kg/m^3, mu 1.79e-5 Pa s).
@@ -71,6 +71,8 @@ pub struct Settings {
     pub outer_per_step: usize,
     /// A residual above this aborts the run as diverged.
     pub divergence_limit: f64,
+    /// What the grains' drag does to k and epsilon (`turbulence::modulation`); none by default.
+    pub modulation: TurbulenceModulation,
 }
 
 impl Default for Settings {
@@ -91,6 +93,7 @@ impl Default for Settings {
             sweeps: 2,
             outer_per_step: 1,
             divergence_limit: 1e6,
+            modulation: TurbulenceModulation::default(),
         }
     }
 }

@@ -190,6 +190,14 @@ impl CfdSolver {
                 };
                 st.b[c] += set.alpha * gain * v;
                 st.ap[c] += set.beta * w * v;
+                // The grains' sinks of k and epsilon change omega = eps / (beta* k) at their
+                // difference: none at the default C_e3 = 1 (`turbulence::modulation`).
+                let (sk, se) = self.particle_sink(s, c);
+                if se >= sk {
+                    st.ap[c] += (se - sk) * v;
+                } else {
+                    st.b[c] += (sk - se) * w * v;
+                }
                 let cross =
                     (1.0 - f1) * 2.0 * m.outer.sigma_w / w * self.gradient_dot(&s.k, &omega, i, k);
                 if cross >= 0.0 {

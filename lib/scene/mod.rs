@@ -34,6 +34,7 @@ pub mod names {
     pub const DRAG: &[&str] = crate::coupling::DragModel::NAMES;
     pub const VOID_FRACTION: &[&str] = crate::coupling::VoidFractionModel::NAMES;
     pub const DISPERSION: &[&str] = crate::coupling::dispersion::DispersionModel::NAMES;
+    pub const TURBULENCE_MODULATION: &[&str] = crate::cfd::TurbulenceModulation::NAMES;
 }
 
 /// A scene as read from disk.

@@ -355,6 +355,15 @@ pub struct Couple {
     /// Turbulent dispersion of particles by name. Default none (the paper models none).
     #[serde(default = "d::dispersion")]
     pub dispersion: String,
+    /// What the grains' drag does to the air's k and epsilon, by name
+    /// (`cfd::turbulence::modulation`): "none" (default, the paper's model) or "drag_sink"
+    /// (S_k = -2 beta k / rho_F, S_eps = -2 beta eps / rho_F). Left out of the written scene at
+    /// the default, so fingerprints of older scenes are unchanged.
+    #[serde(
+        default = "d::turbulence_modulation",
+        skip_serializing_if = "d::is_default_turbulence_modulation"
+    )]
+    pub turbulence_modulation: String,
     /// Relative tolerance of the pressure solve in each transient air step [-]: the mass
     /// residual is reduced by this factor. Default 1e-8, the air solver's own default; left out
     /// of the written scene at that value (fingerprints of older scenes unchanged).
@@ -527,6 +536,12 @@ pub(crate) mod d {
     }
     pub fn dispersion() -> String {
         "none".into()
+    }
+    pub fn turbulence_modulation() -> String {
+        "none".into()
+    }
+    pub fn is_default_turbulence_modulation(s: &str) -> bool {
+        s == "none"
     }
     pub fn bin_width_m() -> f64 {
         0.09

@@ -339,6 +339,11 @@ fn rules_of(s: &Scene, c: &Checker) -> Result<(), SceneError> {
     )?;
     c.within("couple.spinup_time_s", cp.spinup_time_s, 0.0, 10.0, "s")?;
     c.name("couple.dispersion", &cp.dispersion, names::DISPERSION)?;
+    c.name(
+        "couple.turbulence_modulation",
+        &cp.turbulence_modulation,
+        names::TURBULENCE_MODULATION,
+    )?;
     c.range(
         "couple.pressure_rel_tol",
         cp.pressure_rel_tol,

@@ -3,11 +3,13 @@
 //! all use the log-law wall functions of `wall`.
 
 mod closures;
+pub mod modulation;
 pub mod sst;
 pub mod wall;
 pub mod wall_distance;
 
 pub use closures::{KEpsClosure, KatoLaunder, RealizableKe, StandardKe, VelocityGradient};
+pub use modulation::{ModulationLaw, TurbulenceModulation};
 pub use sst::KOmegaSst;
 
 use super::state::FlowState;

@@ -12,7 +12,7 @@
 use super::dem_setup::{self, TimeStep, PARTICLE_MATERIAL};
 use super::preflight;
 use crate::cfd::error::{check_courant, MAX_COURANT};
-use crate::cfd::{atmospheric_solver, CfdSolver, FlowState, Settings};
+use crate::cfd::{atmospheric_solver, CfdSolver, FlowState, Settings, TurbulenceModulation};
 use crate::checkpoint::{
     numbered_path, prune_old, read_attr_f64, read_attr_u64, read_u8, restore_dem,
     restore_dispersion, save_dem, save_dispersion, save_view, write_attr_f64, write_attr_u64,
@@ -102,6 +102,13 @@ fn solver(ls: &LoadedScene, grid: &Grid) -> Result<CfdSolver, StageError> {
         fluid(ls),
         Settings {
             p_tol_transient: ls.scene.couple.pressure_rel_tol,
+            modulation: TurbulenceModulation::from_name(&ls.scene.couple.turbulence_modulation)
+                .map_err(|e| {
+                    StageError::bad_input(format!(
+                        "{}: [couple] turbulence_modulation: {e}",
+                        ls.path.display()
+                    ))
+                })?,
             ..Settings::default()
         },
     )

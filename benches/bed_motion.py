@@ -8,7 +8,8 @@ Prints, per `bin` metres of height above `z-floor` for the grains with x0 < x < 
 median speed and median x and z velocity; then the share of grains and of contact pairs slower
 than 1e-4, 1e-3 and 1e-2 m/s (translation and rim speed of rotation), which bounds what a rule
 that skips grains at rest could save (issue 27); then, for the air column at the middle of the
-stretch, each cell's fluid fraction, x velocity and drag coefficient beta of the coupling.
+stretch, each cell's fluid fraction, x velocity, drag coefficient beta of the coupling,
+turbulent kinetic energy k and eddy viscosity nu_t.
 """
 from __future__ import annotations
 
@@ -60,14 +61,17 @@ def main() -> None:
     u = f["fluid/u"][:].reshape(nz, nx + 1)
     alpha = f["fluid/alpha_f"][:].reshape(nz, nx)
     beta = f["fluid/source_u_beta"][:].reshape(nz, nx + 1)
+    kk = f["fluid/k"][:].reshape(nz, nx)
+    nut = f["fluid/nu_t"][:].reshape(nz, nx)
     solid = f["mesh/solid"][:]
     i = int(np.searchsorted(xf, 0.5 * (a.x0 + a.x1))) - 1
     print(f"\nair at the x-face {xf[i]:.4f} m (cells above the roof)")
-    print("z (m) | alpha_f | u (m/s) | beta (kg/m^3/s)")
+    print("z (m) | alpha_f | u (m/s) | beta (kg/m^3/s) | k (m^2/s^2) | nu_t (m^2/s)")
     for k in range(nz):
         zc = 0.5 * (zf[k] + zf[k + 1])
         if solid[k, i] == 0 and a.z_floor < zc < a.z_floor + max(0.3, z.max() + 0.1):
-            print(f"{zc:.4f} | {alpha[k, i]:.3f} | {u[k, i]:+.3f} | {beta[k, i]:.3e}")
+            print(f"{zc:.4f} | {alpha[k, i]:.3f} | {u[k, i]:+.3f} | {beta[k, i]:.3e} | "
+                  f"{kk[k, i]:.3e} | {nut[k, i]:.3e}")
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 //! hand: T_N, inequality (30), the shape difference and the verdicts against hand-computed
 //! values.
 
+use snowdrift::checkpoint::{CheckpointWriter, Clock, Provenance, Stage};
 use snowdrift::validation::paper::{paper_rows, write, CaseResult, ReportInputs};
 use std::path::{Path, PathBuf};
 
@@ -146,6 +147,35 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
         other.markdown.contains(": does not agree (s/s_max lower than Case 1's by up to 0.30, at x/H 0.05); inequality (30) fails for it (1.50 s against 7.48 s, as the paper's own 1.5 s does): by its end the inflow had brought at most 15000 of the 74800 grains on the roof"),
         "{}",
         other.markdown
+    );
+    // A chain in its first coupled segment has no diagnostics yet: its newest checkpoint says
+    // how far it got.
+    let first = case("first");
+    std::fs::create_dir_all(first.join("run")).unwrap();
+    for (n, t) in [(20, 0.25), (40, 0.625)] {
+        let w = CheckpointWriter::create(
+            first.join(format!("run/ckpt-{n:010}.h5")),
+            Stage::Couple,
+            &Provenance::default(),
+        )
+        .unwrap();
+        w.save(&Clock {
+            step: 10 * n,
+            time_s: t,
+            dt_s: 1e-4,
+            coupling_counter: n,
+        })
+        .unwrap();
+        w.commit().unwrap();
+    }
+    let e = CaseResult::read(&p("zhao2016-case4-cg2"), &first)
+        .err()
+        .unwrap();
+    assert!(
+        e.contains(
+            "coupled run in its first segment: its newest checkpoint is at t = 0.625 s of 100.00 s"
+        ),
+        "{e}"
     );
     // A chain whose coupled run is still going says how far it got; once done without a
     // profile, that it left no drift.

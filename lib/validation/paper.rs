@@ -191,6 +191,17 @@ impl CaseResult {
                     ended.display()
                 ));
             }
+            // The first coupled segment writes its diagnostics only when it ends: until then its
+            // newest checkpoint says how far it got.
+            if let Some(t) = newest_checkpoint_time(&out.join("run")) {
+                return Err(format!(
+                    "coupled run in its first segment: its newest checkpoint is at t = {t:.3} s \
+                     of {:.2} s (the scene's end; the criteria may run it on), in {}; `make \
+                     paper` resumes it",
+                    scene.couple.end_time_s,
+                    out.join("run").display()
+                ));
+            }
             return Err(format!("not run yet (no {})", csv.display()));
         }
         let [x_over_h, s]: [Vec<f64>; 2] = columns(&csv, &["x_over_h", "s_m"])?
@@ -608,6 +619,14 @@ fn last_balance(text: &str) -> Option<[f64; 5]> {
     .ok()?;
     let last = cols[0].len().checked_sub(1)?;
     Some(std::array::from_fn(|c| cols[c][last]))
+}
+
+/// Simulated time of the newest coupled-run checkpoint in `dir`, if one opens.
+fn newest_checkpoint_time(dir: &Path) -> Option<f64> {
+    use crate::checkpoint::{latest_in, CheckpointReader, Clock, Stage};
+    let p = latest_in(dir, "ckpt")?;
+    let r = CheckpointReader::open(&p, &[Stage::Couple]).ok()?;
+    r.restore::<Clock>().ok().map(|c| c.time_s)
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! Dataset and attribute helpers: every dataset carries a `units` attribute. Long integer arrays
 //! (ids, indices) are chunked and deflated; floating-point arrays are stored contiguous, because
-//! deflate shrinks particle states by only about 10 % and made writing a checkpoint ten times
-//! slower (`validation/benchmarks.md`, "Checkpoint writing").
+//! deflate shrinks particle states little and slows every write many times over
+//! (`validation/benchmarks.md`, "Checkpoint writing").
 
 use hdf5::types::VarLenUnicode;
 use hdf5::{Group, H5Type, Result};

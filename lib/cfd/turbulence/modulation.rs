@@ -11,9 +11,8 @@
 //! 349-360, use 1.2). Both enter implicitly, as a diagonal term, so k and epsilon stay positive.
 //! beta [kg/(m^3 s)] is the cell's drag coefficient per unit volume: the mean of the implicit
 //! momentum-source coefficients on its four faces (`MomentumSource::u_beta`, `w_beta`), which the
-//! coupling fills each CFD step. In the Case 1 bed beta is 100-250 kg/(m^3 s), a sink rate of
-//! 160-400 /s against the bed's eps / k of 10-40 /s without it (`validation/bed-motion/`,
-//! `validation/turbulence-sink/`).
+//! coupling fills each CFD step. In a settled bed the sink rate is an order above the bed's own
+//! eps / k (the figures: `validation/turbulence-sink/README.md`).
 //!
 //! Defaults: `none` (the paper models no modulation). Restrictions: the sink needs the drag's
 //! implicit coefficient, so it acts only with a secant or Newton linearisation (the coupled

@@ -22,7 +22,22 @@ fn uniform(n: usize, len: f64) -> Vec<f64> {
 /// A closed, slip-walled box at rest; k = 1 m^2/s^2, eps = 1 m^2/s^3, and the drag coefficient
 /// beta [kg/(m^3 s)] on every face.
 fn still_box(model: &str, modulation: &str, beta: f64) -> (CfdSolver, FlowState) {
-    let grid = Grid::new(uniform(8, 1.0), uniform(6, 0.75), 0.011);
+    still_box_sized(model, modulation, beta, 1.0, 0.75)
+}
+
+/// As `still_box` with standard k-epsilon, in a box of `lx` by `lz` metres.
+fn still_box_of(modulation: &str, beta: f64, lx: f64, lz: f64) -> (CfdSolver, FlowState) {
+    still_box_sized("standard_ke", modulation, beta, lx, lz)
+}
+
+fn still_box_sized(
+    model: &str,
+    modulation: &str,
+    beta: f64,
+    lx: f64,
+    lz: f64,
+) -> (CfdSolver, FlowState) {
+    let grid = Grid::new(uniform(8, lx), uniform(6, lz), 0.011);
     let bc = BoundaryConditions {
         west: SideBc::Symmetry,
         east: SideBc::Symmetry,
@@ -84,6 +99,49 @@ fn drag_sink_scales_homogeneous_decay_by_exp_minus_st() {
         );
         // The decay itself went on in both runs (the check above compares like with like).
         assert!(k0 < 1.0 && k0 > 0.95, "{model}: k without the sink {k0}");
+    }
+}
+
+/// The sink of a cell is the mean of its four faces' coefficients: with beta on the four faces
+/// of one cell only, that cell decays at s, the four cells sharing one face with it at s / 4 and
+/// the others not at all. Cells of 1 m keep the diffusion between them negligible (nu_t / dx^2
+/// about 0.1 /s against s = 100 /s), so each cell's ratio is its own e^{-st}.
+#[test]
+fn the_sink_of_a_cell_is_the_mean_over_its_faces() {
+    let rho = Fluid::default().rho;
+    let s_rate = 100.0;
+    let beta = 0.5 * s_rate * rho;
+    let run = |modulation: &str| {
+        let (mut sv, mut s) = still_box_of(modulation, 0.0, 8.0, 6.0);
+        let (nx, i, k) = (8, 3, 2);
+        for f in [s.iu(i, k), s.iu(i + 1, k)] {
+            s.source.u_beta[f] = beta;
+        }
+        for f in [s.iw(i, k), s.iw(i, k + 1)] {
+            s.source.w_beta[f] = beta;
+        }
+        for _ in 0..100 {
+            sv.step(&mut s, 1e-4).unwrap();
+        }
+        let at = |di: i64, dk: i64| s.k[(i as i64 + di) as usize + nx * (k as i64 + dk) as usize];
+        [at(0, 0), at(1, 0), at(-1, 0), at(0, 1), at(0, -1), at(3, 2)]
+    };
+    let (none, sink) = (run("none"), run("drag_sink"));
+    let t = 1e-2;
+    let expect = [
+        (-s_rate * t).exp(),
+        (-0.25 * s_rate * t).exp(),
+        (-0.25 * s_rate * t).exp(),
+        (-0.25 * s_rate * t).exp(),
+        (-0.25 * s_rate * t).exp(),
+        1.0,
+    ];
+    for (j, ((a, b), e)) in none.iter().zip(&sink).zip(expect).enumerate() {
+        let r = b / a;
+        assert!(
+            (r / e - 1.0).abs() < 0.01,
+            "cell {j}: ratio {r} against {e}"
+        );
     }
 }
 

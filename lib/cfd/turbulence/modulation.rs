@@ -16,7 +16,9 @@
 //!
 //! Defaults: `none` (the paper models no modulation). Restrictions: the sink needs the drag's
 //! implicit coefficient, so it acts only with a secant or Newton linearisation (the coupled
-//! run's default, secant); it neglects the production by the grains' wakes, which matters
+//! run's default, secant); the cell's beta is the mean over its four faces, so a cell on a wall
+//! or the domain's edge (whose wall face carries none) gets up to an eighth less, and a clear
+//! cell above the bed gets about an eighth of the bed's rate through their shared face; it neglects the production by the grains' wakes, which matters
 //! only where the pore Reynolds number |u| d / nu exceeds about 100 (Nakayama & Kuwahara 1999,
 //! J. Fluids Eng. 121, 427-433), not in a snow bed.
 

@@ -87,26 +87,27 @@ fn misspelt_key_lists_the_valid_ones() {
 
 #[test]
 fn unknown_model_name_lists_valid_names() {
-    let d = tmpdir("model");
-    let text = quick_text().replace("[inlet]", "[air]\nturbulence = \"k_omega\"\n\n[inlet]");
-    let (code, err) = run_mesh(&d, &text);
-    assert_eq!(code, 2, "stderr: {err}");
-    assert!(
-        err.contains("air.turbulence") && err.contains("realizable_ke"),
-        "{err}"
-    );
-}
-
-#[test]
-fn unknown_turbulence_modulation_lists_valid_names() {
-    let d = tmpdir("modulation");
-    let text = quick_text().replace("[couple]", "[couple]\nturbulence_modulation = \"damping\"");
-    let (code, err) = run_mesh(&d, &text);
-    assert_eq!(code, 2, "stderr: {err}");
-    assert!(
-        err.contains("couple.turbulence_modulation") && err.contains("drag_sink"),
-        "{err}"
-    );
+    // (folder, the edit of the quick scene, the key named, a valid name listed)
+    let cases = [
+        (
+            "model",
+            ("[inlet]", "[air]\nturbulence = \"k_omega\"\n\n[inlet]"),
+            "air.turbulence",
+            "realizable_ke",
+        ),
+        (
+            "modulation",
+            ("[couple]", "[couple]\nturbulence_modulation = \"damping\""),
+            "couple.turbulence_modulation",
+            "drag_sink",
+        ),
+    ];
+    for (folder, (from, to), key, valid) in cases {
+        let d = tmpdir(folder);
+        let (code, err) = run_mesh(&d, &quick_text().replace(from, to));
+        assert_eq!(code, 2, "{key}: stderr: {err}");
+        assert!(err.contains(key) && err.contains(valid), "{err}");
+    }
 }
 
 #[test]

@@ -19,24 +19,9 @@ fn uniform(n: usize, len: f64) -> Vec<f64> {
     (0..=n).map(|i| len * i as f64 / n as f64).collect()
 }
 
-/// A closed, slip-walled box at rest; k = 1 m^2/s^2, eps = 1 m^2/s^3, and the drag coefficient
-/// beta [kg/(m^3 s)] on every face.
-fn still_box(model: &str, modulation: &str, beta: f64) -> (CfdSolver, FlowState) {
-    still_box_sized(model, modulation, beta, 1.0, 0.75)
-}
-
-/// As `still_box` with standard k-epsilon, in a box of `lx` by `lz` metres.
-fn still_box_of(modulation: &str, beta: f64, lx: f64, lz: f64) -> (CfdSolver, FlowState) {
-    still_box_sized("standard_ke", modulation, beta, lx, lz)
-}
-
-fn still_box_sized(
-    model: &str,
-    modulation: &str,
-    beta: f64,
-    lx: f64,
-    lz: f64,
-) -> (CfdSolver, FlowState) {
+/// A closed, slip-walled box of `lx` by `lz` m at rest, 8 x 6 cells; k = 1 m^2/s^2, eps = 1
+/// m^2/s^3, and the drag coefficient beta [kg/(m^3 s)] on every face.
+fn still_box(model: &str, modulation: &str, beta: f64, lx: f64, lz: f64) -> (CfdSolver, FlowState) {
     let grid = Grid::new(uniform(8, lx), uniform(6, lz), 0.011);
     let bc = BoundaryConditions {
         west: SideBc::Symmetry,
@@ -67,7 +52,7 @@ fn still_box_sized(
 }
 
 fn decay(model: &str, modulation: &str, beta: f64, dt: f64, steps: usize) -> (f64, f64) {
-    let (mut sv, mut s) = still_box(model, modulation, beta);
+    let (mut sv, mut s) = still_box(model, modulation, beta, 1.0, 0.75);
     for _ in 0..steps {
         sv.step(&mut s, dt).unwrap();
     }
@@ -112,7 +97,7 @@ fn the_sink_of_a_cell_is_the_mean_over_its_faces() {
     let s_rate = 100.0;
     let beta = 0.5 * s_rate * rho;
     let run = |modulation: &str| {
-        let (mut sv, mut s) = still_box_of(modulation, 0.0, 8.0, 6.0);
+        let (mut sv, mut s) = still_box("standard_ke", modulation, 0.0, 8.0, 6.0);
         let (nx, i, k) = (8, 3, 2);
         for f in [s.iu(i, k), s.iu(i + 1, k)] {
             s.source.u_beta[f] = beta;

@@ -9,6 +9,7 @@
 //! omega = eps / (beta* k), which the sink leaves alone at C_e3 = 1, so its k falls by the
 //! same factor.
 
+use snowdrift::cfd::turbulence::modulation::DragSink;
 use snowdrift::cfd::{
     BoundaryConditions, CfdSolver, FlowState, Fluid, Settings, SideBc, Turbulence,
     TurbulenceModulation,
@@ -30,7 +31,12 @@ fn still_box(model: &str, modulation: &str, beta: f64, lx: f64, lz: f64) -> (Cfd
         north: SideBc::Symmetry,
     };
     let settings = Settings {
-        modulation: TurbulenceModulation::from_name(modulation).unwrap(),
+        modulation: match modulation.strip_prefix("drag_sink:") {
+            Some(c) => TurbulenceModulation::DragSink(DragSink {
+                c_e3: c.parse().unwrap(),
+            }),
+            None => TurbulenceModulation::from_name(modulation).unwrap(),
+        },
         ..Settings::default()
     };
     let mut sv = CfdSolver::new(
@@ -84,6 +90,35 @@ fn drag_sink_scales_homogeneous_decay_by_exp_minus_st() {
         );
         // The decay itself went on in both runs (the check above compares like with like).
         assert!(k0 < 1.0 && k0 > 0.95, "{model}: k without the sink {k0}");
+    }
+}
+
+/// With C_e3 != 1 epsilon's sink differs from k's: where the sink dominates the decay (s = 100
+/// /s against eps / k = 1 /s) k falls as e^{-st} and epsilon as e^{-C_e3 st}. For SST this is
+/// omega's own term -(C_e3 - 1) s omega, implicit above 1 and explicit below.
+#[test]
+fn epsilon_sink_follows_c_e3() {
+    let rho = Fluid::default().rho;
+    let s_rate = 100.0;
+    let beta = 0.5 * s_rate * rho;
+    let (dt, steps) = (1e-4, 100);
+    let t = dt * steps as f64;
+    for model in ["standard_ke", "k_omega_sst"] {
+        let (k0, e0) = decay(model, "none", beta, dt, steps);
+        for c in [0.8, 1.2] {
+            let (k1, e1) = decay(model, &format!("drag_sink:{c}"), beta, dt, steps);
+            let (rk, re) = (k1 / k0, e1 / e0);
+            let (ek, ee) = ((-s_rate * t).exp(), (-c * s_rate * t).exp());
+            println!("{model}, C_e3 {c}: k ratio {rk:.5} ({ek:.5}), eps ratio {re:.5} ({ee:.5})");
+            assert!(
+                (rk / ek - 1.0).abs() < 0.015,
+                "{model} {c}: k {rk} against {ek}"
+            );
+            assert!(
+                (re / ee - 1.0).abs() < 0.015,
+                "{model} {c}: eps {re} against {ee}"
+            );
+        }
     }
 }
 

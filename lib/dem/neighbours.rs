@@ -40,6 +40,22 @@ impl<T> SyncPtr<T> {
     }
 }
 
+/// `v` at length `n`, its contents to be overwritten: only slots past the old length are
+/// written here.
+pub(crate) fn set_len<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
+    if v.len() < n {
+        v.resize(n, fill);
+    } else {
+        v.truncate(n);
+    }
+}
+
+/// `v` at length `n`, every slot the default, written in parallel.
+pub(crate) fn zero_par<T: Copy + Default + Send + Sync>(v: &mut Vec<T>, n: usize) {
+    set_len(v, n, T::default());
+    v.par_chunks_mut(1 << 14).for_each(|c| c.fill(T::default()));
+}
+
 /// Per-particle wall-contact history carried through permutations and removals.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct WallHistory {
@@ -80,15 +96,23 @@ impl WallHistory {
     }
     fn permute(&mut self, perm: &[u32], sh: &mut Vec<ContactHistory>, st: &mut Vec<bool>) {
         let nw = self.n_walls;
-        sh.clear();
-        st.clear();
-        for &k in perm {
-            let k = k as usize;
-            sh.extend_from_slice(&self.hist[k * nw..(k + 1) * nw]);
-            st.extend_from_slice(&self.touching[k * nw..(k + 1) * nw]);
+        if nw == 0 {
+            return;
         }
-        self.hist.copy_from_slice(sh);
-        self.touching.copy_from_slice(st);
+        set_len(sh, perm.len() * nw, ContactHistory::default());
+        set_len(st, perm.len() * nw, false);
+        let (hist, touching) = (&self.hist, &self.touching);
+        sh.par_chunks_mut(nw)
+            .zip(st.par_chunks_mut(nw))
+            .zip(perm.par_iter())
+            .with_min_len(4096)
+            .for_each(|((h, t), &k)| {
+                let k = k as usize;
+                h.copy_from_slice(&hist[k * nw..(k + 1) * nw]);
+                t.copy_from_slice(&touching[k * nw..(k + 1) * nw]);
+            });
+        std::mem::swap(&mut self.hist, sh);
+        std::mem::swap(&mut self.touching, st);
     }
 }
 
@@ -502,18 +526,43 @@ impl NeighbourList {
     /// The touching pairs into `carry` as (id_a, id_b, history), in list order, and
     /// `carry_start` over them by owner index.
     fn collect_touching(&mut self, ids: &[u64]) {
-        self.carry.clear();
+        // Counted per owner, then written at the counted offsets, both in parallel.
+        const CH: usize = 1024;
+        let n = self.own_start.len().saturating_sub(1);
+        let (own, touching) = (&self.own_start, &self.touching);
         self.carry_start.clear();
-        self.carry_start.push(0);
-        for i in 0..self.own_start.len().saturating_sub(1) {
-            for k in self.own_start[i] as usize..self.own_start[i + 1] as usize {
-                if self.touching[k] {
-                    let (a, b) = (ids[self.pair_a[k] as usize], ids[self.pair_b[k] as usize]);
-                    self.carry.push((a, b, self.hist[k]));
+        self.carry_start.resize(n + 1, 0);
+        self.carry_start[1..]
+            .par_chunks_mut(CH)
+            .enumerate()
+            .for_each(|(c, counts)| {
+                for (o, count) in counts.iter_mut().enumerate() {
+                    let i = c * CH + o;
+                    let r = own[i] as usize..own[i + 1] as usize;
+                    *count = touching[r].iter().filter(|&&t| t).count() as u32;
+                }
+            });
+        for i in 0..n {
+            self.carry_start[i + 1] += self.carry_start[i];
+        }
+        let m = self.carry_start[n] as usize;
+        set_len(&mut self.carry, m, (0, 0, ContactHistory::default()));
+        let out = SyncPtr(self.carry.as_mut_ptr());
+        let (starts, pa, pb, hist) = (&self.carry_start, &self.pair_a, &self.pair_b, &self.hist);
+        (0..n.div_ceil(CH)).into_par_iter().for_each(|c| {
+            for i in c * CH..((c + 1) * CH).min(n) {
+                let mut s = starts[i] as usize;
+                for k in own[i] as usize..own[i + 1] as usize {
+                    if touching[k] {
+                        let (a, b) = (ids[pa[k] as usize], ids[pb[k] as usize]);
+                        // SAFETY: owner i's rows starts[i]..starts[i + 1] are written only
+                        // by the task holding i.
+                        unsafe { *out.get().add(s) = (a, b, hist[k]) };
+                        s += 1;
+                    }
                 }
             }
-            self.carry_start.push(self.carry.len() as u32);
-        }
+        });
     }
 
     /// Sort `carry` by ids, to be used as is at the next rebuild, and drop the list it came
@@ -674,11 +723,15 @@ impl NeighbourList {
         };
 
         // 3. Sort by cell -> permutation into cell order.
-        self.cell_key.clear();
-        for i in 0..n {
-            let (ix, iy, iz) = grid.coords(grid_pos[i]);
-            self.cell_key.push(grid.index(ix, iy, iz) as u64);
-        }
+        set_len(&mut self.cell_key, n, 0);
+        self.cell_key
+            .par_iter_mut()
+            .zip(grid_pos.par_iter())
+            .with_min_len(4096)
+            .for_each(|(key, &p)| {
+                let (ix, iy, iz) = grid.coords(p);
+                *key = grid.index(ix, iy, iz) as u64;
+            });
         self.perm.clear();
         self.perm.resize(n, 0);
         if dense {
@@ -705,7 +758,9 @@ impl NeighbourList {
                 *p = k as u32;
             }
             let keys = &self.cell_key;
-            self.perm.sort_unstable_by_key(|&i| (keys[i as usize], i));
+            // Unique keys: the parallel sort's order is the serial one.
+            self.perm
+                .par_sort_unstable_by_key(|&i| (keys[i as usize], i));
         }
         // The sparse grid's occupied cells: runs of equal keys in the new (sorted) order.
         self.cell_map.clear();
@@ -817,8 +872,9 @@ impl NeighbourList {
         for xb in &self.chunk_extra[..n_chunks] {
             self.extra.extend_from_slice(xb);
         }
+        // Unique keys (each pair once): the parallel sort's order is the serial one.
         self.extra
-            .sort_unstable_by_key(|&(a, b)| (a, ids[b as usize]));
+            .par_sort_unstable_by_key(|&(a, b)| (a, ids[b as usize]));
         self.pair_b.clear();
         if self.extra.is_empty() {
             for buf in &self.chunk_pairs[..n_chunks] {
@@ -857,19 +913,25 @@ impl NeighbourList {
             ));
         }
         let np = acc as usize;
-        self.pair_a.clear();
-        for (i, &c) in self.counts.iter().enumerate() {
-            self.pair_a
-                .extend(std::iter::repeat_n(i as u32, c as usize));
-        }
+        set_len(&mut self.pair_a, np, 0);
+        let owners = SyncPtr(self.pair_a.as_mut_ptr());
+        self.own_start[..n]
+            .par_iter()
+            .zip(self.counts.par_iter())
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, (&s, &c))| {
+                // SAFETY: owner i's slots s..s + c are written only here.
+                let slots = unsafe {
+                    std::slice::from_raw_parts_mut(owners.get().add(s as usize), c as usize)
+                };
+                slots.fill(i as u32);
+            });
 
         // 5. Attach carried history.
-        self.hist.clear();
-        self.hist.resize(np, ContactHistory::default());
-        self.touching.clear();
-        self.touching.resize(np, false);
-        self.reaction.clear();
-        self.reaction.resize(np, Reaction::default());
+        zero_par(&mut self.hist, np);
+        zero_par(&mut self.touching, np);
+        zero_par(&mut self.reaction, np);
         if !self.carry.is_empty() {
             // Each new pair searches only its owner's few carried rows. In the rebuild's own
             // stash they are the rows of the owner's old array index, perm[a] (the same
@@ -977,8 +1039,7 @@ impl NeighbourList {
         for i in 0..n {
             self.b_start[i + 1] += self.b_start[i];
         }
-        self.b_pairs.clear();
-        self.b_pairs.resize(np, 0);
+        set_len(&mut self.b_pairs, np, 0);
         self.counts.clear();
         self.counts.extend_from_slice(&self.b_start[..n]);
         for (k, &b) in self.pair_b.iter().enumerate() {
@@ -997,10 +1058,16 @@ impl NeighbourList {
                 slice.sort_unstable_by_key(|&k| ids[pa[k as usize] as usize]);
             });
         }
-        self.b_slot.clear();
-        self.b_slot.resize(np, 0);
-        for (s, &k) in self.b_pairs.iter().enumerate() {
-            self.b_slot[k as usize] = s as u32;
-        }
+        set_len(&mut self.b_slot, np, 0);
+        let slot = SyncPtr(self.b_slot.as_mut_ptr());
+        self.b_pairs
+            .par_chunks(1 << 14)
+            .enumerate()
+            .for_each(|(c, ks)| {
+                for (o, &k) in ks.iter().enumerate() {
+                    // SAFETY: b_pairs is a permutation of 0..np, so each slot is written once.
+                    unsafe { *slot.get().add(k as usize) = ((c << 14) + o) as u32 };
+                }
+            });
     }
 }

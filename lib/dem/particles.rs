@@ -3,6 +3,7 @@
 //! contact history and checkpoints are keyed by ids, not by array positions.
 
 use rand_distr::{Distribution, Normal};
+use rayon::prelude::*;
 
 use super::implicit::DampingFactor;
 use super::rng::DemRng;
@@ -101,10 +102,16 @@ impl Particles {
     /// Reorder all arrays so that new index `k` holds old particle `perm[k]`, through reused
     /// scratch buffers (no allocation once they have grown to the particle count).
     pub fn permute(&mut self, perm: &[u32], s: &mut PermuteScratch) {
-        fn p<T: Copy>(v: &mut [T], perm: &[u32], s: &mut Vec<T>) {
-            s.clear();
-            s.extend(perm.iter().map(|&k| v[k as usize]));
-            v.copy_from_slice(s);
+        // Gathered in parallel into the scratch, which then takes the old array's place.
+        fn p<T: Copy + Send + Sync + Default>(v: &mut Vec<T>, perm: &[u32], s: &mut Vec<T>) {
+            s.resize(perm.len(), T::default());
+            s.truncate(perm.len());
+            let src = &v[..];
+            s.par_iter_mut()
+                .zip(perm.par_iter())
+                .with_min_len(4096)
+                .for_each(|(d, &k)| *d = src[k as usize]);
+            std::mem::swap(v, s);
         }
         p(&mut self.id, perm, &mut s.u64s);
         p(&mut self.material, perm, &mut s.u16s);

@@ -11,7 +11,9 @@ pub const COST_LOG: &str = "cost.tsv";
 const HEADER: &str =
     "t_start_s\tt_end_s\twall_s\tdem_s\tair_s\tcoupling_s\tio_s\tdem_steps\tthreads\n";
 
-/// One invocation's stretch of simulated time and its wall time per phase [s].
+/// One invocation's stretch of simulated time and its wall time per phase [s]. The air's step
+/// runs beside the DEM sub-steps (`stages::couple::step`), so `air_s` and `dem_s` overlap and
+/// the phases may sum to more than `wall_s`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CostRow {
     pub t_start_s: f64,

@@ -27,7 +27,9 @@
 //! stencil search per mover; against the full rebuild's search of every particle, its
 //! permutation and its history lookups.
 
-use super::{NeighbourList, SKIN_CAP};
+use rayon::prelude::*;
+
+use super::{set_len, NeighbourList, SyncPtr, SKIN_CAP};
 use crate::dem::contact::ContactHistory;
 use crate::dem::particles::Particles;
 use crate::dem::walls::{Domain, Wall};
@@ -109,21 +111,40 @@ impl NeighbourList {
         // used more than RELIST_USED of that budget. A NaN goes to the full rebuild, which
         // reports it.
         let relist2 = RELIST_USED * RELIST_USED * half2;
-        sc.movers.clear();
-        for i in 0..n {
-            let d2 = domain.distance2(parts.pos[i], self.ref_pos[i]);
-            let d2 = if self.disp_weight.is_empty() {
-                d2
-            } else {
-                self.disp_weight[i] * d2
-            };
-            if d2.is_nan() {
-                return Ok(false);
-            }
-            if d2 > relist2 {
-                sc.movers.push(i as u32);
-            }
+        let (pos, ref_pos, weight) = (&parts.pos, &self.ref_pos, &self.disp_weight);
+        sc.is_mover.clear();
+        sc.is_mover.resize(n, false);
+        let any_nan = sc
+            .is_mover
+            .par_chunks_mut(SCAN_CHUNK)
+            .enumerate()
+            .map(|(c, flags)| {
+                let mut nan = false;
+                for (o, flag) in flags.iter_mut().enumerate() {
+                    let i = c * SCAN_CHUNK + o;
+                    let d2 = domain.distance2(pos[i], ref_pos[i]);
+                    let d2 = if weight.is_empty() {
+                        d2
+                    } else {
+                        weight[i] * d2
+                    };
+                    nan |= d2.is_nan();
+                    *flag = d2 > relist2;
+                }
+                nan
+            })
+            .reduce(|| false, |a, b| a || b);
+        if any_nan {
+            return Ok(false);
         }
+        sc.movers.clear();
+        sc.movers.extend(
+            sc.is_mover
+                .iter()
+                .enumerate()
+                .filter(|(_, &m)| m)
+                .map(|(i, _)| i as u32),
+        );
         if sc.movers.is_empty() {
             return Ok(true);
         }
@@ -135,12 +156,9 @@ impl NeighbourList {
         // 2. The movers' new listing positions and skins, as a full rebuild would give them.
         let skin_cap = (SKIN_CAP * base).min(0.5 * domain.span_m).max(base);
         let two_h = 2.0 * self.skin_horizon_s;
-        sc.is_mover.clear();
-        sc.is_mover.resize(n, false);
         let mut s_max = kept.s_max;
         for &i in &sc.movers {
             let i = i as usize;
-            sc.is_mover[i] = true;
             self.ref_pos[i] = parts.pos[i];
             self.skin[i] = if two_h > 0.0 {
                 super::speed_skin(parts.vel[i], two_h, base, skin_cap)
@@ -245,80 +263,89 @@ impl NeighbourList {
                 }
             }
         }
+        // Unique keys (each pair once): the parallel sort's order is the serial one.
         sc.found
-            .sort_unstable_by_key(|&(a, b)| (a, ids[b as usize]));
+            .par_sort_unstable_by_key(|&(a, b)| (a, ids[b as usize]));
 
         // 5. The new pair arrays: per owner, its old pairs of two particles that stayed, merged
         // by partner id with the pairs found, which take their history where they were listed.
+        // Two parallel passes over chunks of owners, counting then writing at the counted
+        // offsets, give the arrays of one serial merge.
+        let found = &sc.found[..];
+        let is_mover = &sc.is_mover[..];
+        let old = OldPairs {
+            own_start: &self.own_start,
+            pair_b: &self.pair_b,
+            hist: &self.hist,
+            touching: &self.touching,
+        };
+        let n_chunks = n.div_ceil(MERGE_CHUNK);
+        let found_at = |a: usize| found.partition_point(|x| (x.0 as usize) < a);
         sc.own_start.clear();
-        sc.own_start.push(0);
-        sc.pair_a.clear();
-        sc.pair_b.clear();
-        sc.hist.clear();
-        sc.touching.clear();
-        let mut f = 0;
-        for a in 0..n {
-            let (mut k, k_end) = (self.own_start[a] as usize, self.own_start[a + 1] as usize);
-            let f_end = f + sc.found[f..].partition_point(|x| x.0 as usize == a);
-            let a_moved = sc.is_mover[a];
-            loop {
-                let old = (k < k_end).then(|| ids[self.pair_b[k] as usize]);
-                let new = (f < f_end).then(|| ids[sc.found[f].1 as usize]);
-                let step = match (old, new) {
-                    (None, None) => break,
-                    (Some(_), None) => Merge::Old,
-                    (None, Some(_)) => Merge::New,
-                    (Some(o), Some(nw)) if o < nw => Merge::Old,
-                    (Some(o), Some(nw)) if o == nw => Merge::Both,
-                    _ => Merge::New,
-                };
-                let (b, h, t) = match step {
-                    Merge::Old => {
-                        let b = self.pair_b[k] as usize;
-                        let (h, t) = (self.hist[k], self.touching[k]);
-                        k += 1;
-                        if a_moved || sc.is_mover[b] {
-                            // Not found again: out of reach, so not touching (module doc).
-                            debug_assert!(!t, "a touching pair was not found again");
-                            continue;
-                        }
-                        (b, h, t)
-                    }
-                    Merge::Both => {
-                        let r = (sc.found[f].1 as usize, self.hist[k], self.touching[k]);
-                        k += 1;
-                        f += 1;
-                        r
-                    }
-                    Merge::New => {
-                        let b = sc.found[f].1 as usize;
-                        f += 1;
-                        (b, ContactHistory::default(), false)
-                    }
-                };
-                sc.pair_a.push(a as u32);
-                sc.pair_b.push(b as u32);
-                sc.hist.push(h);
-                sc.touching.push(t);
+        sc.own_start.resize(n + 1, 0);
+        sc.own_start[1..]
+            .par_chunks_mut(MERGE_CHUNK)
+            .enumerate()
+            .for_each(|(c, counts)| {
+                let a0 = c * MERGE_CHUNK;
+                let mut f = found_at(a0);
+                for (o, count) in counts.iter_mut().enumerate() {
+                    let mut m = 0u32;
+                    f = merge_owner(a0 + o, f, &old, found, ids, is_mover, |_, _, _| m += 1);
+                    *count = m;
+                }
+            });
+        let mut acc: u64 = 0;
+        for s in sc.own_start[1..].iter_mut() {
+            acc += *s as u64;
+            if acc > (u32::MAX / 2) as u64 {
+                return Err(format!(
+                    "neighbour list of {acc} pairs exceeds the index range"
+                ));
             }
-            sc.own_start.push(sc.pair_b.len() as u32);
+            *s = acc as u32;
         }
-        if sc.pair_b.len() > (u32::MAX / 2) as usize {
-            return Err(format!(
-                "neighbour list of {} pairs exceeds the index range",
-                sc.pair_b.len()
-            ));
+        let np = acc as usize;
+        set_len(&mut sc.pair_a, np, 0);
+        set_len(&mut sc.pair_b, np, 0);
+        set_len(&mut sc.hist, np, ContactHistory::default());
+        set_len(&mut sc.touching, np, false);
+        {
+            let out = (
+                SyncPtr(sc.pair_a.as_mut_ptr()),
+                SyncPtr(sc.pair_b.as_mut_ptr()),
+                SyncPtr(sc.hist.as_mut_ptr()),
+                SyncPtr(sc.touching.as_mut_ptr()),
+            );
+            let starts = &sc.own_start[..];
+            (0..n_chunks).into_par_iter().for_each(|c| {
+                let a0 = c * MERGE_CHUNK;
+                let mut f = found_at(a0);
+                for a in a0..(a0 + MERGE_CHUNK).min(n) {
+                    let mut s = starts[a] as usize;
+                    f = merge_owner(a, f, &old, found, ids, is_mover, |b, h, t| {
+                        // SAFETY: owner a's slots starts[a]..starts[a + 1] (counted by the
+                        // same merge above) are written only here, by the task holding a.
+                        unsafe {
+                            *out.0.get().add(s) = a as u32;
+                            *out.1.get().add(s) = b as u32;
+                            *out.2.get().add(s) = h;
+                            *out.3.get().add(s) = t;
+                        }
+                        s += 1;
+                    });
+                    debug_assert_eq!(s, starts[a + 1] as usize);
+                }
+            });
         }
         std::mem::swap(&mut self.own_start, &mut sc.own_start);
         std::mem::swap(&mut self.pair_a, &mut sc.pair_a);
         std::mem::swap(&mut self.pair_b, &mut sc.pair_b);
         std::mem::swap(&mut self.hist, &mut sc.hist);
         std::mem::swap(&mut self.touching, &mut sc.touching);
-        let np = self.pair_b.len();
         // The force pass writes a pair's reaction only while it touches (or when it stops), and
         // the gather sums every slot: slots start at zero, as at a full rebuild.
-        self.reaction.clear();
-        self.reaction.resize(np, Default::default());
+        super::zero_par(&mut self.reaction, np);
         self.index_b_side(&parts.id);
 
         // 6. The movers' walls within reach (see the full rebuild's step 7).
@@ -343,4 +370,68 @@ impl NeighbourList {
         self.partial_rebuilds += 1;
         Ok(true)
     }
+}
+
+/// Owners per task of the merge (about 3,500 pairs) and particles per task of the mover scan.
+const MERGE_CHUNK: usize = 1024;
+const SCAN_CHUNK: usize = 4096;
+
+/// The list before the merge.
+struct OldPairs<'a> {
+    own_start: &'a [u32],
+    pair_b: &'a [u32],
+    hist: &'a [ContactHistory],
+    touching: &'a [bool],
+}
+
+/// Owner `a`'s merged pairs in partner-id order, each passed to `emit(b, history, touching)`:
+/// its old pairs of two particles that stayed, and the pairs found for it from `found[f..]`
+/// (sorted by owner, then partner id). Returns the index of the first found pair past `a`.
+fn merge_owner(
+    a: usize,
+    mut f: usize,
+    old: &OldPairs<'_>,
+    found: &[(u32, u32)],
+    ids: &[u64],
+    is_mover: &[bool],
+    mut emit: impl FnMut(usize, ContactHistory, bool),
+) -> usize {
+    let (mut k, k_end) = (old.own_start[a] as usize, old.own_start[a + 1] as usize);
+    let f_end = f + found[f..].partition_point(|x| x.0 as usize == a);
+    let a_moved = is_mover[a];
+    loop {
+        let o = (k < k_end).then(|| ids[old.pair_b[k] as usize]);
+        let nw = (f < f_end).then(|| ids[found[f].1 as usize]);
+        let step = match (o, nw) {
+            (None, None) => break,
+            (Some(_), None) => Merge::Old,
+            (None, Some(_)) => Merge::New,
+            (Some(o), Some(nw)) if o < nw => Merge::Old,
+            (Some(o), Some(nw)) if o == nw => Merge::Both,
+            _ => Merge::New,
+        };
+        match step {
+            Merge::Old => {
+                let b = old.pair_b[k] as usize;
+                let (h, t) = (old.hist[k], old.touching[k]);
+                k += 1;
+                if a_moved || is_mover[b] {
+                    // Not found again: out of reach, so not touching (module doc).
+                    debug_assert!(!t, "a touching pair was not found again");
+                    continue;
+                }
+                emit(b, h, t);
+            }
+            Merge::Both => {
+                emit(found[f].1 as usize, old.hist[k], old.touching[k]);
+                k += 1;
+                f += 1;
+            }
+            Merge::New => {
+                emit(found[f].1 as usize, ContactHistory::default(), false);
+                f += 1;
+            }
+        }
+    }
+    f_end
 }

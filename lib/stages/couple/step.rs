@@ -151,15 +151,41 @@ impl CoupledRun {
         let drag = ex.particle_drag;
         self.timings.coupling_s += t_c.elapsed().as_secs_f64();
 
-        let t_a = Instant::now();
-        let rep = self
-            .solver
-            .step(&mut self.flow, dt_cfd)
-            .map_err(|e| num("air", &e))?;
+        // The sub-steps hold the forces computed above and the air step reads only the
+        // exchange's sources, so neither needs the other's result: the DEM runs beside the
+        // air's serial step, on the threads the air leaves free. Each keeps its bits (the
+        // DEM's sums do not depend on the threads it gets), and `air_s` and `dem_s` overlap.
+        let (solver, flow, world, n_sub) = (
+            &mut self.solver,
+            &mut self.flow,
+            &mut self.world,
+            self.n_sub,
+        );
+        let ((air, air_time), (dem, dem_time)) = rayon::join(
+            || {
+                let t = Instant::now();
+                (solver.step(flow, dt_cfd), t.elapsed())
+            },
+            || {
+                let t = Instant::now();
+                let mut r = Ok(());
+                if move_particles {
+                    for _ in 0..n_sub {
+                        if let Err(e) = world.step() {
+                            r = Err(e);
+                            break;
+                        }
+                    }
+                }
+                (r, t.elapsed())
+            },
+        );
+        self.timings.air_s += air_time.as_secs_f64();
+        self.timings.dem_s += dem_time.as_secs_f64();
+        let rep = air.map_err(|e| num("air", &e))?;
         // The transient air never diverges at large steps, it silently loses accuracy (the
         // stability map, validation/stability/stability-cfd.md): refuse such a step by name.
         check_courant(rep.cfl, MAX_COURANT, step_no, dt_cfd).map_err(|e| num("air", &e))?;
-        self.timings.air_s += t_a.elapsed().as_secs_f64();
         // What the grains get against what the air took at its new velocity (criterion (0)).
         let taken = self.coupler.exchange.air_force(&self.flow.u, &self.flow.w);
         let imbalance = crate::coupling::momentum_imbalance(drag, taken, ex.lost);
@@ -167,12 +193,8 @@ impl CoupledRun {
         if !move_particles {
             return Ok(());
         }
+        dem.map_err(|e| StageError::numerical(format!("{e} (during CFD step {step_no})")))?;
         let t_d = Instant::now();
-        for _ in 0..self.n_sub {
-            self.world
-                .step()
-                .map_err(|e| StageError::numerical(format!("{e} (during CFD step {step_no})")))?;
-        }
         if let Some(inflow) = self.inflow.as_mut() {
             let (lo, hi) = (inflow.params.box_min, inflow.params.box_max);
             let reach =

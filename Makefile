@@ -25,7 +25,7 @@ help:
 	@echo "make test                                   set up, build, run the test suite (release)"
 	@echo "make bench                                  throughput benchmarks (not part of the tests)"
 	@echo "make bench-dem                              DEM throughput on three beds vs LIGGGHTS (~25 min)"
-	@echo "make bench-case1                            full-resolution Case 1 per simulated second, before issue 27 vs main (~10 min)"
+	@echo "make bench-case1                            full-resolution Case 1 per simulated second, before issue 27 vs main (~15 min)"
 	@echo "make scaling                                cost per particle-step and per cell-step, 10^4 - 10^6 (~10 min)"
 	@echo "make stability                              DEM stability map: dt/T_R 0.05-2, cohesion on/off (~3 min)"
 	@echo "make bench-cfd                              steady air vs OpenFOAM simpleFoam on the same mesh (~25 min)"
@@ -350,6 +350,9 @@ bench-dem: deps $(PYENV)/.ready
 # 0.52 s, about 1 h on 2 idle cores). Last line: `ratio before/after wall per simulated second: X`.
 BENCH_BEFORE ?= 2634f8c
 BENCH_TREE   := out/bench-case1/before
+# Five alternating runs of each build: on a shared machine single runs of the same build vary by
+# up to a quarter, and the median of three moved the ratio by 0.1.
+BENCH_REPEATS ?= 5
 .PHONY: bench-case1
 bench-case1: build $(PYENV)/.ready
 	@[ -d $(BENCH_TREE) ] || git worktree add --detach $(BENCH_TREE) $(BENCH_BEFORE)
@@ -359,7 +362,7 @@ bench-case1: build $(PYENV)/.ready
 	  $(MAKE) --no-print-directory -o build out/tsuchiya2002/bed.h5 out/tsuchiya2002/run/flow0.h5 SCENE=pipelines/tsuchiya2002.toml
 	$(PY) benches/bench_case1.py --before-bin $(BENCH_TREE)/target/release \
 	  --before-scene $(BENCH_TREE)/pipelines/tsuchiya2002.toml --before-rev $(BENCH_BEFORE) \
-	  --record benches/bench_case1_last_run.txt
+	  --repeats $(BENCH_REPEATS) --record benches/bench_case1_last_run.txt
 
 # Cost per particle-step (10^4 - 10^6 grains) and per cell-step (10^4 - 10^6 cells), each point in
 # its own process for its peak memory; log-log chart with the fitted exponents (issue 8).

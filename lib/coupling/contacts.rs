@@ -9,7 +9,7 @@
 //! contact condition (y periodic over the span).
 //!
 //! Cost per call: a sort of (cell, index) keys on an x-z grid of cell size 2 r_max and a scan of
-//! the 3 x 3 neighbour columns; the buffers keep their capacity, so no allocation after the first.
+//! the 3 x 3 neighbour columns (one search per row of three); the buffers keep their capacity, so no allocation after the first.
 
 use crate::dem::Wall;
 use rayon::prelude::*;
@@ -54,7 +54,8 @@ impl ContactFinder {
             let (ix, iz) = cell(p);
             (key(ix, iz), i as u32)
         }));
-        self.keys.sort_unstable();
+        // Unique keys (the index is in them): the parallel sort's order is the serial one.
+        self.keys.par_sort_unstable();
         let keys = &self.keys;
         let half = 0.5 * span_m;
         self.touching.par_iter_mut().enumerate().for_each(|(i, t)| {
@@ -65,30 +66,30 @@ impl ContactFinder {
             }
             let (ix, iz) = cell(&p);
             for jx in ix - 1..=ix + 1 {
-                for jz in iz - 1..=iz + 1 {
-                    let k = key(jx, jz);
-                    let start = keys.partition_point(|e| e.0 < k);
-                    for &(kj, j) in &keys[start..] {
-                        if kj != k {
-                            break;
-                        }
-                        let j = j as usize;
-                        if j == i {
-                            continue;
-                        }
-                        let q = pos[j];
-                        let mut dy = q[1] - p[1];
-                        if dy > half {
-                            dy -= span_m;
-                        } else if dy < -half {
-                            dy += span_m;
-                        }
-                        let (dx, dz) = (q[0] - p[0], q[2] - p[2]);
-                        let s = ri + radius[j];
-                        if dx * dx + dy * dy + dz * dz < s * s {
-                            *t = true;
-                            return;
-                        }
+                // The three columns iz - 1 ..= iz + 1 of a row have consecutive keys: one
+                // search finds the first, the scan runs on through the other two.
+                let (k_lo, k_hi) = (key(jx, iz - 1), key(jx, iz + 1));
+                let start = keys.partition_point(|e| e.0 < k_lo);
+                for &(kj, j) in &keys[start..] {
+                    if kj > k_hi {
+                        break;
+                    }
+                    let j = j as usize;
+                    if j == i {
+                        continue;
+                    }
+                    let q = pos[j];
+                    let mut dy = q[1] - p[1];
+                    if dy > half {
+                        dy -= span_m;
+                    } else if dy < -half {
+                        dy += span_m;
+                    }
+                    let (dx, dz) = (q[0] - p[0], q[2] - p[2]);
+                    let s = ri + radius[j];
+                    if dx * dx + dy * dy + dz * dz < s * s {
+                        *t = true;
+                        return;
                     }
                 }
             }

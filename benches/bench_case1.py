@@ -3,7 +3,7 @@
 (explicit dashpots at 0.054 T_R) against main, side by side on the same start state.
 
     python3 benches/bench_case1.py --before-bin DIR --before-scene FILE [--main-bin target/release]
-        [--chain out/tsuchiya2002] [--work out/bench-case1] [--span 0.01] [--repeats 3]
+        [--chain out/tsuchiya2002] [--work out/bench-case1] [--span 0.01] [--repeats 5]
 
 1. The start state is a checkpoint of the full-resolution Case 1 chain (`make validate`, which
    writes out/tsuchiya2002/run/ckpt-*.h5) with the drift forming: simulated time between 0.5 and
@@ -233,7 +233,7 @@ def main() -> None:
     p.add_argument("--chain", default="out/tsuchiya2002")
     p.add_argument("--work", default="out/bench-case1")
     p.add_argument("--span", type=float, default=0.01)
-    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--record", help="also write the printed lines here")
     a = p.parse_args()

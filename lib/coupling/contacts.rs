@@ -9,7 +9,8 @@
 //! contact condition (y periodic over the span).
 //!
 //! Cost per call: a sort of (cell, index) keys on an x-z grid of cell size 2 r_max and a scan of
-//! the 3 x 3 neighbour columns (one search per row of three); the buffers keep their capacity, so no allocation after the first.
+//! the 3 x 3 neighbour columns (one search per row of three); the buffers keep their capacity,
+//! so no allocation after the first.
 
 use crate::dem::Wall;
 use rayon::prelude::*;

@@ -42,7 +42,7 @@ impl<T> SyncPtr<T> {
 
 /// `v` at length `n`, its contents to be overwritten: only slots past the old length are
 /// written here.
-pub(crate) fn set_len<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
+pub(crate) fn fit_len<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
     if v.len() < n {
         v.resize(n, fill);
     } else {
@@ -52,7 +52,7 @@ pub(crate) fn set_len<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
 
 /// `v` at length `n`, every slot the default, written in parallel.
 pub(crate) fn zero_par<T: Copy + Default + Send + Sync>(v: &mut Vec<T>, n: usize) {
-    set_len(v, n, T::default());
+    fit_len(v, n, T::default());
     v.par_chunks_mut(1 << 14).for_each(|c| c.fill(T::default()));
 }
 
@@ -99,8 +99,9 @@ impl WallHistory {
         if nw == 0 {
             return;
         }
-        set_len(sh, perm.len() * nw, ContactHistory::default());
-        set_len(st, perm.len() * nw, false);
+        debug_assert_eq!(self.hist.len(), perm.len() * nw);
+        fit_len(sh, perm.len() * nw, ContactHistory::default());
+        fit_len(st, perm.len() * nw, false);
         let (hist, touching) = (&self.hist, &self.touching);
         sh.par_chunks_mut(nw)
             .zip(st.par_chunks_mut(nw))
@@ -546,7 +547,7 @@ impl NeighbourList {
             self.carry_start[i + 1] += self.carry_start[i];
         }
         let m = self.carry_start[n] as usize;
-        set_len(&mut self.carry, m, (0, 0, ContactHistory::default()));
+        fit_len(&mut self.carry, m, (0, 0, ContactHistory::default()));
         let out = SyncPtr(self.carry.as_mut_ptr());
         let (starts, pa, pb, hist) = (&self.carry_start, &self.pair_a, &self.pair_b, &self.hist);
         (0..n.div_ceil(CH)).into_par_iter().for_each(|c| {
@@ -723,7 +724,7 @@ impl NeighbourList {
         };
 
         // 3. Sort by cell -> permutation into cell order.
-        set_len(&mut self.cell_key, n, 0);
+        fit_len(&mut self.cell_key, n, 0);
         self.cell_key
             .par_iter_mut()
             .zip(grid_pos.par_iter())
@@ -913,7 +914,7 @@ impl NeighbourList {
             ));
         }
         let np = acc as usize;
-        set_len(&mut self.pair_a, np, 0);
+        fit_len(&mut self.pair_a, np, 0);
         let owners = SyncPtr(self.pair_a.as_mut_ptr());
         self.own_start[..n]
             .par_iter()
@@ -1039,7 +1040,7 @@ impl NeighbourList {
         for i in 0..n {
             self.b_start[i + 1] += self.b_start[i];
         }
-        set_len(&mut self.b_pairs, np, 0);
+        fit_len(&mut self.b_pairs, np, 0);
         self.counts.clear();
         self.counts.extend_from_slice(&self.b_start[..n]);
         for (k, &b) in self.pair_b.iter().enumerate() {
@@ -1058,7 +1059,7 @@ impl NeighbourList {
                 slice.sort_unstable_by_key(|&k| ids[pa[k as usize] as usize]);
             });
         }
-        set_len(&mut self.b_slot, np, 0);
+        fit_len(&mut self.b_slot, np, 0);
         let slot = SyncPtr(self.b_slot.as_mut_ptr());
         self.b_pairs
             .par_chunks(1 << 14)

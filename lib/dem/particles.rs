@@ -104,8 +104,8 @@ impl Particles {
     pub fn permute(&mut self, perm: &[u32], s: &mut PermuteScratch) {
         // Gathered in parallel into the scratch, which then takes the old array's place.
         fn p<T: Copy + Send + Sync + Default>(v: &mut Vec<T>, perm: &[u32], s: &mut Vec<T>) {
+            debug_assert_eq!(v.len(), perm.len());
             s.resize(perm.len(), T::default());
-            s.truncate(perm.len());
             let src = &v[..];
             s.par_iter_mut()
                 .zip(perm.par_iter())

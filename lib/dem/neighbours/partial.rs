@@ -29,7 +29,7 @@
 
 use rayon::prelude::*;
 
-use super::{set_len, NeighbourList, SyncPtr, SKIN_CAP};
+use super::{fit_len, NeighbourList, SyncPtr, SKIN_CAP};
 use crate::dem::contact::ContactHistory;
 use crate::dem::particles::Particles;
 use crate::dem::walls::{Domain, Wall};
@@ -306,10 +306,10 @@ impl NeighbourList {
             *s = acc as u32;
         }
         let np = acc as usize;
-        set_len(&mut sc.pair_a, np, 0);
-        set_len(&mut sc.pair_b, np, 0);
-        set_len(&mut sc.hist, np, ContactHistory::default());
-        set_len(&mut sc.touching, np, false);
+        fit_len(&mut sc.pair_a, np, 0);
+        fit_len(&mut sc.pair_b, np, 0);
+        fit_len(&mut sc.hist, np, ContactHistory::default());
+        fit_len(&mut sc.touching, np, false);
         {
             let out = (
                 SyncPtr(sc.pair_a.as_mut_ptr()),

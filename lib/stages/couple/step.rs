@@ -151,8 +151,8 @@ impl CoupledRun {
         let drag = ex.particle_drag;
         self.timings.coupling_s += t_c.elapsed().as_secs_f64();
 
-        // The sub-steps hold the forces computed above and the air step reads only the
-        // exchange's sources, so neither needs the other's result: the DEM runs beside the
+        // The sub-steps hold the forces computed above, and the air step reads only the
+        // exchange's sources, alpha_F and its own state, so neither needs the other's result: the DEM runs beside the
         // air's serial step, on the threads the air leaves free. Each keeps its bits (the
         // DEM's sums do not depend on the threads it gets), and `air_s` and `dem_s` overlap.
         let (solver, flow, world, n_sub) = (

@@ -68,26 +68,16 @@ fn decay(model: &str, modulation: &str, beta: f64, dt: f64, steps: usize) -> (f6
 
 #[test]
 fn drag_sink_scales_homogeneous_decay_by_exp_minus_st() {
-    let rho = Fluid::default().rho;
-    let s_rate = 100.0; // 1/s, against the decay's own eps / k of 1 /s
-    let beta = 0.5 * s_rate * rho;
-    let (dt, steps) = (1e-4, 100);
-    let t = dt * steps as f64;
-    let expected = (-s_rate * t).exp();
+    let (beta, dt, steps, t) = sink_run();
+    let expected = (-S_RATE * t).exp();
     for model in ["standard_ke", "k_omega_sst"] {
         let (k0, e0) = decay(model, "none", beta, dt, steps);
         let (k1, e1) = decay(model, "drag_sink", beta, dt, steps);
         let (rk, re) = (k1 / k0, e1 / e0);
         println!("{model}: k ratio {rk:.5}, eps ratio {re:.5}, e^(-st) {expected:.5}");
         // Backward Euler's error per step is about (s dt)^2 / 2, 0.5 % over the run.
-        assert!(
-            (rk / expected - 1.0).abs() < 0.01,
-            "{model}: k ratio {rk} against e^(-st) {expected}"
-        );
-        assert!(
-            (re / expected - 1.0).abs() < 0.01,
-            "{model}: eps ratio {re} against e^(-st) {expected}"
-        );
+        assert_ratio(&format!("{model}: k ratio"), rk, expected, 0.01);
+        assert_ratio(&format!("{model}: eps ratio"), re, expected, 0.01);
         // The decay itself went on in both runs (the check above compares like with like).
         assert!(k0 < 1.0 && k0 > 0.95, "{model}: k without the sink {k0}");
     }
@@ -98,28 +88,36 @@ fn drag_sink_scales_homogeneous_decay_by_exp_minus_st() {
 /// omega's own term -(C_e3 - 1) s omega, implicit above 1 and explicit below.
 #[test]
 fn epsilon_sink_follows_c_e3() {
-    let rho = Fluid::default().rho;
-    let s_rate = 100.0;
-    let beta = 0.5 * s_rate * rho;
-    let (dt, steps) = (1e-4, 100);
-    let t = dt * steps as f64;
+    let (beta, dt, steps, t) = sink_run();
     for model in ["standard_ke", "k_omega_sst"] {
         let (k0, e0) = decay(model, "none", beta, dt, steps);
         for c in [0.8, 1.2] {
             let (k1, e1) = decay(model, &format!("drag_sink:{c}"), beta, dt, steps);
             let (rk, re) = (k1 / k0, e1 / e0);
-            let (ek, ee) = ((-s_rate * t).exp(), (-c * s_rate * t).exp());
+            let (ek, ee) = ((-S_RATE * t).exp(), (-c * S_RATE * t).exp());
             println!("{model}, C_e3 {c}: k ratio {rk:.5} ({ek:.5}), eps ratio {re:.5} ({ee:.5})");
-            assert!(
-                (rk / ek - 1.0).abs() < 0.015,
-                "{model} {c}: k {rk} against {ek}"
-            );
-            assert!(
-                (re / ee - 1.0).abs() < 0.015,
-                "{model} {c}: eps {re} against {ee}"
-            );
+            assert_ratio(&format!("{model} {c}: k"), rk, ek, 0.015);
+            assert_ratio(&format!("{model} {c}: eps"), re, ee, 0.015);
         }
     }
+}
+
+/// The sink's rate s = 2 beta / rho_F [1/s], against the decay's own eps / k of 1 /s.
+const S_RATE: f64 = 100.0;
+
+/// (beta [kg/(m^3 s)] giving [`S_RATE`], dt [s], steps, their span [s]) of the decay runs.
+fn sink_run() -> (f64, f64, usize, f64) {
+    let beta = 0.5 * S_RATE * Fluid::default().rho;
+    let (dt, steps) = (1e-4, 100);
+    (beta, dt, steps, dt * steps as f64)
+}
+
+/// `got` within the relative tolerance `tol` of `want`.
+fn assert_ratio(what: &str, got: f64, want: f64, tol: f64) {
+    assert!(
+        (got / want - 1.0).abs() < tol,
+        "{what} {got} against {want}"
+    );
 }
 
 /// The sink of a cell is the mean of its four faces' coefficients: with beta on the four faces

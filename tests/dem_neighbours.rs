@@ -273,3 +273,39 @@ fn speed_scaled_skins_keep_the_bits_of_a_fixed_skin_and_restart_exactly() {
         first.neighbour_rebuilds() + second.neighbour_rebuilds() - scaled.neighbour_rebuilds();
     assert!(extra <= 1, "{extra} extra rebuilds after the restart");
 }
+
+/// The branch-free minimum image gives the bits of the plain three-way branch for separations
+/// on both sides of the seam, at half the span exactly, at zero of either sign, and for NaN.
+#[test]
+fn minimum_image_keeps_the_branch_bits() {
+    let d = domain(0.011);
+    let w = d.span_m;
+    let branch = |dy: f64| {
+        if dy > 0.5 * w {
+            dy - w
+        } else if dy < -0.5 * w {
+            dy + w
+        } else {
+            dy
+        }
+    };
+    let mut rng = DemRng::new(7, 0);
+    let mut cases = vec![
+        0.0,
+        -0.0,
+        0.5 * w,
+        -0.5 * w,
+        w,
+        -w,
+        1e-300,
+        -1e-300,
+        f64::NAN,
+    ];
+    cases.extend((0..10_000).map(|_| (rng.rng.random::<f64>() - 0.5) * 2.0 * w));
+    for dy in cases {
+        let (a, b) = (d.min_image_y(dy), branch(dy));
+        assert_eq!(a.to_bits(), b.to_bits(), "dy {dy:e}: {a:e} against {b:e}");
+    }
+    // The shifted side really shifts: one grain at y = 0.001 m sees one at 0.010 m 2 mm away.
+    assert!((d.min_image_y(0.001 - 0.010) - 0.002).abs() < 1e-15);
+}

@@ -122,17 +122,18 @@ impl Domain {
         let dz = a[2] - b[2];
         dx * dx + dy * dy + dz * dz
     }
-    /// Minimum image of a y separation.
+    /// Minimum image of a y separation: dy - w, dy + w or dy as dy lies above half the span,
+    /// below minus half of it or between.
+    ///
+    /// Why without a branch: in a slab a few grains wide about half the listed pairs straddle
+    /// the periodic seam, so a branch here is mispredicted about every other pair. The shift
+    /// is w times s, s one of 1, -1 or 0, which gives the branch's bits exactly: w * -1 is -w
+    /// and dy - (-w) rounds as dy + w; w * 0 is +0 and dy - (+0) is dy, -0 and NaN included.
     #[inline(always)]
     pub fn min_image_y(&self, dy: f64) -> f64 {
-        let w = self.span_m;
-        if dy > 0.5 * w {
-            dy - w
-        } else if dy < -0.5 * w {
-            dy + w
-        } else {
-            dy
-        }
+        let (w, half) = (self.span_m, 0.5 * self.span_m);
+        let s = f64::from(u8::from(dy > half)) - f64::from(u8::from(dy < -half));
+        dy - w * s
     }
 }
 

@@ -365,13 +365,11 @@ impl PairSearch<'_> {
                     let (cs0, cs1) = self.range(g.index(kx, ky, kz));
                     for s in cs0..cs1 {
                         let j = self.at(s);
-                        // One branch on all three tests (`&`, not `&&`): the id test alone
-                        // fails for about every other candidate at random, a branch mispredicted
-                        // that often; the three together pass for few.
+                        if self.ids[j] <= id_i || (SKIP_WIDE && self.skins[j] > self.skin_base) {
+                            continue;
+                        }
                         let cut = ri + self.rad[j] + self.skin_base;
-                        let near = self.domain.distance2(p, self.pos[j]) < cut * cut;
-                        let narrow = !(SKIP_WIDE && self.skins[j] > self.skin_base);
-                        if (self.ids[j] > id_i) & narrow & near {
+                        if self.domain.distance2(p, self.pos[j]) < cut * cut {
                             f(j);
                         }
                     }

@@ -208,11 +208,13 @@ def one_run(name, binary, scene, ckpt, a, rep, fingerprint=None, mesh=None, bed=
     t0 = time.monotonic()
     run(cmd)
     outer = time.monotonic() - t0
+    # The folder is this run's alone: its rows (one per checkpoint written) are this run.
     with open(os.path.join(d, "cost.tsv")) as f:
-        row = list(csv.DictReader(f, delimiter="\t"))[-1]
-    sim = float(row["t_end_s"]) - float(row["t_start_s"])
-    r = {k: float(row[k]) / sim for k in ("wall_s", "dem_s", "air_s", "coupling_s", "io_s")}
-    r["dem_steps"] = int(row["dem_steps"])
+        rows = list(csv.DictReader(f, delimiter="\t"))
+    sim = sum(float(w["t_end_s"]) - float(w["t_start_s"]) for w in rows)
+    r = {k: sum(float(w[k]) for w in rows) / sim
+         for k in ("wall_s", "dem_s", "air_s", "coupling_s", "io_s")}
+    r["dem_steps"] = sum(int(w["dem_steps"]) for w in rows)
     r["sim_s"] = sim
     r["process_s"] = outer
     shutil.rmtree(d)

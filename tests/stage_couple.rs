@@ -37,11 +37,26 @@ fn tiny_scene(dir: &Path, name: &str, extra_couple: &str) -> PathBuf {
         .replace(
             "input_mode = 1",
             &format!(
-                "input_mode = 2\n{}snapshot_interval_s = 0.5\ncheckpoint_interval_s = 0.5\n{extra_couple}",
-                if extra_couple.contains("inflow_rate_per_s") { "" } else { "inflow_rate_per_s = 20000.0\n" }
+                "input_mode = 2\n{}snapshot_interval_s = 0.5\n{}{extra_couple}",
+                if extra_couple.contains("inflow_rate_per_s") {
+                    ""
+                } else {
+                    "inflow_rate_per_s = 20000.0\n"
+                },
+                if extra_couple.contains("checkpoint_interval_s") {
+                    ""
+                } else {
+                    "checkpoint_interval_s = 0.5\n"
+                }
             ),
         )
-        .replace("[geometry]", &format!("[materials]\nfile = \"{}\"\n\n[geometry]", root.join("data/materials/zhao2016.toml").display()));
+        .replace(
+            "[geometry]",
+            &format!(
+                "[materials]\nfile = \"{}\"\n\n[geometry]",
+                root.join("data/materials/zhao2016.toml").display()
+            ),
+        );
     let p = dir.join(format!("{name}.toml"));
     std::fs::write(&p, text).unwrap();
     p
@@ -547,4 +562,83 @@ fn the_inflow_enters_in_the_box_the_scene_gives() {
     assert!(inserted > 0, "the inflow inserted nothing: {o}");
     assert_eq!(in_box, inserted, "parcels outside the box");
     assert_eq!(above_bed, inserted, "a parcel entered elsewhere");
+}
+
+/// The cost log gets a row at every checkpoint, so a run killed without warning (a session's or
+/// a job's hard end) keeps the cost of what it checkpointed; the rows tile the simulated time.
+#[test]
+fn the_cost_log_keeps_every_checkpointed_stretch() {
+    let c = prepare("cost", "checkpoint_interval_s = 1e-9");
+    let run_dir = c.dir.join("run");
+    let rows = || {
+        // Complete rows only: the killed run below is read while it appends.
+        let text = std::fs::read_to_string(run_dir.join("cost.tsv")).unwrap_or_default();
+        text.split_inclusive('\n')
+            .skip(1)
+            .filter(|l| l.ends_with('\n'))
+            .filter_map(|l| {
+                let f: Vec<f64> = l
+                    .trim_end()
+                    .split('\t')
+                    .filter_map(|f| f.parse().ok())
+                    .collect();
+                (f.len() == 9).then_some(f)
+            })
+            .collect::<Vec<_>>()
+    };
+    // A checkpoint every CFD step: 4 steps, 4 rows, end to end.
+    let (code, o) = couple(&c, &["--max-cfd-steps", "4"]);
+    assert_eq!(code, 75, "{o}");
+    let r = rows();
+    assert_eq!(r.len(), 4, "{r:?}");
+    for w in r.windows(2) {
+        assert_eq!(w[0][1], w[1][0], "rows not end to end: {r:?}");
+    }
+    assert!(r.iter().all(|w| w[2] > 0.0 && w[1] > w[0]), "{r:?}");
+    let steps_per_row = r[0][7];
+    assert!(steps_per_row >= 1.0 && r.iter().all(|w| w[7] == steps_per_row));
+    // Killed (SIGKILL: nothing runs at the end) after a few more checkpoints: the rows still
+    // reach the newest checkpoint but for at most the one being written when it died.
+    let mut args = vec![
+        "--scene".to_string(),
+        c.scene.clone(),
+        "--mesh".into(),
+        c.mesh.clone(),
+        "--bed".into(),
+        c.bed.clone(),
+        "-o".into(),
+        run_dir.to_str().unwrap().into(),
+        "--quiet".into(),
+        "--resume".into(),
+        "auto".into(),
+        "--until".into(),
+        "10".into(),
+    ];
+    let mut child = Command::new(COUPLE).args(&args).spawn().unwrap();
+    let t0 = std::time::Instant::now();
+    while rows().len() < 7 && t0.elapsed().as_secs() < 300 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let r = rows();
+    assert!(r.len() >= 7, "{r:?}");
+    let (_, ts) = last_checkpoint(&run_dir);
+    let t_ckpt = ts.last("time").unwrap();
+    let logged = r.last().unwrap()[1];
+    let one = r[0][1] - r[0][0];
+    assert!(
+        // (the log prints times to the microsecond)
+        logged <= t_ckpt + 1e-6 && logged >= t_ckpt - one * 1.5,
+        "rows end at {logged} s, newest checkpoint {t_ckpt} s"
+    );
+    // Resumed from that checkpoint, the rows go on from it.
+    args.truncate(args.len() - 2);
+    args.extend(["--max-cfd-steps".into(), "2".into()]);
+    let refs: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+    let (code, o) = run(COUPLE, &refs);
+    assert_eq!(code, 75, "{o}");
+    let r2 = rows();
+    assert_eq!(r2.len(), r.len() + 2);
+    assert!((r2[r.len()][0] - t_ckpt).abs() < 1e-6, "{r2:?}");
 }

@@ -1,6 +1,7 @@
-//! The cost log of a run folder (`cost.tsv`): one row per invocation of the coupled stage,
-//! appended, so that a run resumed across sessions and machines keeps the wall time of each
-//! stretch of simulated time and where it went.
+//! The cost log of a run folder (`cost.tsv`): one row per stretch between checkpoints of the
+//! coupled stage, appended as each checkpoint is written, so that a run resumed across sessions
+//! and machines (or killed without warning) keeps the wall time of each stretch of simulated
+//! time and where it went.
 
 use std::io::Write;
 use std::path::Path;
@@ -11,7 +12,7 @@ pub const COST_LOG: &str = "cost.tsv";
 const HEADER: &str =
     "t_start_s\tt_end_s\twall_s\tdem_s\tair_s\tcoupling_s\tio_s\tdem_steps\tthreads\n";
 
-/// One invocation's stretch of simulated time and its wall time per phase [s]. The air's step
+/// One stretch of simulated time and its wall time per phase [s]. The air's step
 /// runs beside the DEM sub-steps (`stages::couple::step`), so `air_s` and `dem_s` overlap and
 /// the phases may sum to more than `wall_s`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -192,33 +192,73 @@ struct TurbulenceAtParticles {
     fluct: [Vec<f64>; 3],
 }
 
-/// What a run leaves beside its last checkpoint, whether it ended or was stopped: this
-/// invocation's stretch of simulated time (from `t0_s`, CFD step `start_counter`) and its cost
-/// appended to the cost log, and the diagnostics up to that checkpoint (a batch job's log and
-/// the folder agree).
-fn close_out(
+/// Where the cost log's last row of this invocation ended: simulated time, wall time since the
+/// invocation started, the phase timings and the CFD step counter then.
+struct CostMark {
+    t_s: f64,
+    wall_s: f64,
+    timings: Timings,
+    counter: u64,
+}
+
+impl CostMark {
+    fn new(run: &CoupledRun) -> Self {
+        CostMark {
+            t_s: run.clock.time_s,
+            wall_s: 0.0,
+            timings: run.timings,
+            counter: run.clock.coupling_counter,
+        }
+    }
+}
+
+/// Append to the cost log the stretch of simulated time since `mark` (nothing if none), and
+/// move the mark. Called at every checkpoint, so that a run killed without warning (a session's
+/// or a job's hard end) keeps the cost of everything up to the checkpoint it resumes from.
+fn log_cost(
     dir: &Path,
     run: &CoupledRun,
-    t0_s: f64,
-    start_counter: u64,
+    mark: &mut CostMark,
     wall_s: f64,
 ) -> Result<(), StageError> {
-    let t = &run.timings;
+    if run.clock.coupling_counter == mark.counter {
+        return Ok(());
+    }
+    let (t, m) = (&run.timings, &mark.timings);
     let row = cost::CostRow {
-        t_start_s: t0_s,
+        t_start_s: mark.t_s,
         t_end_s: run.clock.time_s,
-        wall_s,
-        dem_s: t.dem_s,
-        air_s: t.air_s,
-        coupling_s: t.coupling_s,
-        io_s: t.io_s,
-        dem_steps: (run.clock.coupling_counter - start_counter) * run.n_sub as u64,
+        wall_s: wall_s - mark.wall_s,
+        dem_s: t.dem_s - m.dem_s,
+        air_s: t.air_s - m.air_s,
+        coupling_s: t.coupling_s - m.coupling_s,
+        io_s: t.io_s - m.io_s,
+        dem_steps: (run.clock.coupling_counter - mark.counter) * run.n_sub as u64,
         threads: rayon::current_num_threads(),
     };
     cost::append(dir, &row).map_err(|e| StageError {
         code: 1,
         message: format!("{}: {e}", dir.join(cost::COST_LOG).display()),
     })?;
+    *mark = CostMark {
+        t_s: run.clock.time_s,
+        wall_s,
+        timings: run.timings,
+        counter: run.clock.coupling_counter,
+    };
+    Ok(())
+}
+
+/// What a run leaves beside its last checkpoint, whether it ended or was stopped: the cost of
+/// the stretch since the last logged one, and the diagnostics up to that checkpoint (a batch
+/// job's log and the folder agree).
+fn close_out(
+    dir: &Path,
+    run: &CoupledRun,
+    mark: &mut CostMark,
+    wall_s: f64,
+) -> Result<(), StageError> {
+    log_cost(dir, run, mark, wall_s)?;
     run.series
         .write_csv(&dir.join("diagnostics.csv"))
         .map_err(|e| StageError {
@@ -311,6 +351,7 @@ pub fn run(
     let start_counter = run.clock.coupling_counter;
     let mut last_ckpt = resume_from.clone().unwrap_or_default();
     let t_sim0 = run.clock.time_s;
+    let mut mark = CostMark::new(&run);
     while run.clock.coupling_counter < n_end {
         run.advance()?;
         let n = run.clock.coupling_counter;
@@ -343,15 +384,10 @@ pub fn run(
             })?;
             parent = p.clone();
             last_ckpt = p.clone();
+            log_cost(dir, &run, &mut mark, started.elapsed().as_secs_f64())?;
             if stopping || budget {
                 bar.finish();
-                close_out(
-                    dir,
-                    &run,
-                    t_sim0,
-                    start_counter,
-                    started.elapsed().as_secs_f64(),
-                )?;
+                close_out(dir, &run, &mut mark, started.elapsed().as_secs_f64())?;
                 let why = if stopping {
                     "stopped by signal"
                 } else {
@@ -366,13 +402,7 @@ pub fn run(
         }
     }
     bar.finish();
-    close_out(
-        dir,
-        &run,
-        t_sim0,
-        start_counter,
-        started.elapsed().as_secs_f64(),
-    )?;
+    close_out(dir, &run, &mut mark, started.elapsed().as_secs_f64())?;
     Ok(CoupleSummary {
         cfd_steps: run.clock.coupling_counter,
         start_time_s: t_sim0,

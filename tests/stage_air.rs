@@ -363,3 +363,63 @@ fn openfoam_results_are_keyed_to_the_scene_mesh() {
     assert!(find_peer(&peers, &grid, &f, "kato_launder").is_none());
     assert!(find_peer(&peers, &stepped_roof(0.5, 0.02), &f, "realizable_ke").is_none());
 }
+
+/// The air stage solves its models side by side on the machine's threads: each model's figures
+/// are those of solving it alone, to the bit, whatever the thread count, in the models' order.
+#[test]
+fn models_solved_together_match_each_solved_alone() {
+    use snowdrift::stages::air::compare_models;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let ls = Scene::load(root.join("pipelines/quick.toml")).unwrap();
+    let grid = mesh::build_stepped_roof(&ls.scene);
+    let peers = root.join("benches/peers/openfoam/results");
+    let out = root.join("target/test-out/stage_air_together");
+    let models: Vec<String> = ["standard_ke", "k_omega_sst"].map(String::from).to_vec();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let together = pool
+        .install(|| compare_models(&ls, &grid, &models, &peers, &out.join("both"), true, false))
+        .unwrap();
+    assert_eq!(
+        together
+            .iter()
+            .map(|r| r.model.as_str())
+            .collect::<Vec<_>>(),
+        ["standard_ke", "k_omega_sst"]
+    );
+    for (m, row) in models.iter().zip(&together) {
+        let alone = compare_models(
+            &ls,
+            &grid,
+            std::slice::from_ref(m),
+            &peers,
+            &out.join(m),
+            true,
+            false,
+        )
+        .unwrap();
+        let a = &alone[0];
+        assert_eq!(a.iterations, row.iterations, "{m}");
+        assert_eq!(a.steady_at, row.steady_at, "{m}");
+        assert_eq!(a.drag_n_per_m.to_bits(), row.drag_n_per_m.to_bits(), "{m}");
+        assert_eq!(
+            a.figures.min_u_mid.to_bits(),
+            row.figures.min_u_mid.to_bits(),
+            "{m}"
+        );
+        let monitor = |d: &Path| std::fs::read_to_string(d.join(format!("monitor-{m}.csv")));
+        let strip = |t: String| {
+            // the last column is the wall time
+            t.lines()
+                .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            strip(monitor(&out.join("both")).unwrap()),
+            strip(monitor(&out.join(m)).unwrap()),
+            "{m}"
+        );
+    }
+}

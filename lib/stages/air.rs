@@ -172,6 +172,46 @@ pub fn write_u_map(
     })
 }
 
+/// One model's steady solve in [`compare_models`]: the flow and its label, or none if even the
+/// fallback failed; each failure with its diagnosis.
+struct ModelSolve {
+    solve: Option<(MonitoredSolve, String)>,
+    failures: Vec<(String, String)>,
+}
+
+fn solve_model(
+    ls: &LoadedScene,
+    grid: &Grid,
+    m: &str,
+    to_residual: bool,
+) -> Result<ModelSolve, StageError> {
+    let mut failures = Vec::new();
+    // Last resort, labelled: a model whose second-order k/epsilon solve still fails is solved
+    // again with first-order k/epsilon (none needs it on the Case 1 mesh).
+    let solve = match solve_monitored(ls, grid, m, Settings::default(), !to_residual) {
+        Ok(r) => Some((r, m.to_string())),
+        Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
+            eprintln!(
+                "snowdrift-air: {m}: {}; solving again with upwind k/epsilon",
+                e.message
+            );
+            failures.push((m.to_string(), e.message));
+            let upwind = crate::cfd::Convection::Upwind;
+            match solve_monitored_with(ls, grid, m, Settings::default(), !to_residual, upwind) {
+                Ok(r) => Some((r, format!("{m} (upwind k/eps)"))),
+                Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
+                    eprintln!("snowdrift-air: {m} with upwind k/epsilon: {}", e.message);
+                    failures.push((format!("{m} (upwind k/eps)"), e.message));
+                    None
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        Err(e) => return Err(e),
+    };
+    Ok(ModelSolve { solve, failures })
+}
+
 /// Run each model's steady no-snow flow on `grid`, write `dir/air-models.csv`, `.md` and a u/U0
 /// map per model; compare with the OpenFOAM results in `peers` when they are for this mesh.
 /// `to_residual`: run each solve until the residual tolerance is met as well as the steady
@@ -196,30 +236,18 @@ pub fn compare_models(
     // A model whose steady solve diverges is a finding of the comparison, not a reason to drop
     // the others: it is named with its diagnosis in the report and on stderr.
     let mut failed: Vec<(String, String)> = Vec::new();
-    for m in models {
-        // Last resort, labelled: a model whose second-order k/epsilon solve still fails is solved
-        // again with first-order k/epsilon (none needs it on the Case 1 mesh).
-        let (r, label) = match solve_monitored(ls, grid, m, Settings::default(), !to_residual) {
-            Ok(r) => (r, m.clone()),
-            Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
-                eprintln!(
-                    "snowdrift-air: {m}: {}; solving again with upwind k/epsilon",
-                    e.message
-                );
-                failed.push((m.clone(), e.message));
-                let upwind = crate::cfd::Convection::Upwind;
-                match solve_monitored_with(ls, grid, m, Settings::default(), !to_residual, upwind) {
-                    Ok(r) => (r, format!("{m} (upwind k/eps)")),
-                    Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
-                        eprintln!("snowdrift-air: {m} with upwind k/epsilon: {}", e.message);
-                        failed.push((format!("{m} (upwind k/eps)"), e.message));
-                        continue;
-                    }
-                    Err(e) => return Err(e),
-                }
-            }
-            Err(e) => return Err(e),
-        };
+    // The solves are independent and each runs on one thread, so they share the machine's
+    // threads; every solve's arithmetic is its own, so its bits do not depend on the thread
+    // count. Files and lines follow in the models' order.
+    use rayon::prelude::*;
+    let solved: Vec<Result<ModelSolve, StageError>> = models
+        .par_iter()
+        .map(|m| solve_model(ls, grid, m, to_residual))
+        .collect();
+    for (m, solve) in models.iter().zip(solved) {
+        let ModelSolve { solve, failures } = solve?;
+        failed.extend(failures);
+        let Some((r, label)) = solve else { continue };
         write_monitor_csv(&r, &dir.join(format!("monitor-{m}.csv")))?;
         let figures = roof_figures(grid, &r.state, &frame);
         let turbulent = m != "laminar";

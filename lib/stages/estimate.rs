@@ -16,9 +16,14 @@ use serde::Deserialize;
 pub struct CostModel {
     pub source: String,
     /// Settle: per particle-step, and the simulated time a bed of 0.1 m takes to come to rest
-    /// (scaled with the square root of the depth, as a fall).
+    /// at the default 1e-12 J per grain (scaled with the square root of the depth, as a fall),
+    /// less this much per decade the scene's threshold lies above the default.
     pub settle_s_per_particle_step: f64,
     pub settle_simulated_s_at_0_1_m: f64,
+    pub settle_simulated_s_per_ke_decade: f64,
+    /// The same two for real grains (coarse_grain_factor 1).
+    pub settle_s_per_particle_step_full_resolution: f64,
+    pub settle_simulated_s_at_0_1_m_full_resolution: f64,
     /// The steady no-snow air, per fluid cell.
     pub air_steady_s_per_fluid_cell: f64,
     /// The coupled run: DEM per particle-step (saltation included) of coarse-grained parcels and
@@ -36,6 +41,25 @@ impl CostModel {
         toml::from_str(include_str!("../../data/cost-model.toml"))
             .expect("data/cost-model.toml is valid")
     }
+}
+
+/// The simulated time a bed of `depth_m` takes to settle below `ke_threshold_j` per grain
+/// (per real grain: the stage scales the threshold with a parcel's grains). The creep's decay
+/// was measured from 1e-10 J to 1e-12 J; above 1e-10 J the bed is still falling and compacting,
+/// so the threshold's gain stops there, and below 1e-12 J the model is not extrapolated.
+pub fn settle_simulated_s(
+    m: &CostModel,
+    depth_m: f64,
+    ke_threshold_j: f64,
+    full_resolution: bool,
+) -> f64 {
+    let at_default = if full_resolution {
+        m.settle_simulated_s_at_0_1_m_full_resolution
+    } else {
+        m.settle_simulated_s_at_0_1_m
+    };
+    let decades = (ke_threshold_j / 1e-12).log10().clamp(0.0, 2.0);
+    (at_default - decades * m.settle_simulated_s_per_ke_decade) * (depth_m / 0.1).sqrt()
 }
 
 /// One stage's estimate.
@@ -60,10 +84,16 @@ pub fn estimate(
     let dt = dem_setup::time_step(ls, &table, None, true)?;
     let n = particles_filled(ls) as f64;
     let depth = s.settle.initial_depth_m.max(0.0);
+    let full = s.dem.coarse_grain_factor <= 1.0;
     let settle_steps = if n > 0.0 {
-        m.settle_simulated_s_at_0_1_m * (depth / 0.1).sqrt() / dt.dt_s
+        settle_simulated_s(m, depth, s.settle.ke_threshold_j, full) / dt.dt_s
     } else {
         0.0
+    };
+    let settle_s_per_particle_step = if full {
+        m.settle_s_per_particle_step_full_resolution
+    } else {
+        m.settle_s_per_particle_step
     };
     let dem_steps = until_s / dt.dt_s;
     let cfd_steps = dem_steps / s.couple.dem_steps_per_cfd_step.max(1) as f64;
@@ -72,9 +102,22 @@ pub fn estimate(
     } else {
         m.couple_dem_s_per_particle_step_full_resolution
     };
-    let couple = (n * dem_steps * dem_s_per_particle_step
+    // An inflow adds grains at its rate from the start: on average half of what the run
+    // inserts, counted as if every grain stayed (an upper bound: at 24 m/s most leave).
+    let inflow_per_s = if s.couple.input_mode >= 2 {
+        dem_setup::coarse_grain(s).parcels_for(s.couple.inflow_rate_per_s)
+    } else {
+        0.0
+    };
+    let n_couple = n + 0.5 * inflow_per_s * until_s;
+    let couple = (n_couple * dem_steps * dem_s_per_particle_step
         + fluid * cfd_steps * m.couple_air_s_per_cell_step)
         * (1.0 + m.couple_overhead_share);
+    let grains = if inflow_per_s > 0.0 {
+        format!("{n_couple:.0} grains on average (inflow {inflow_per_s:.0} /s, all kept)")
+    } else {
+        format!("{n:.0} grains")
+    };
     Ok(vec![
         StageEstimate {
             stage: "mesh",
@@ -84,7 +127,7 @@ pub fn estimate(
         StageEstimate {
             stage: "settle",
             work: format!("{n:.0} grains, about {settle_steps:.0} DEM steps"),
-            wall_s: n * settle_steps * m.settle_s_per_particle_step,
+            wall_s: n * settle_steps * settle_s_per_particle_step,
         },
         StageEstimate {
             stage: "air",
@@ -99,7 +142,7 @@ pub fn estimate(
         StageEstimate {
             stage: "couple",
             work: format!(
-                "to {until_s} s: {dem_steps:.0} DEM steps of {n:.0} grains, {cfd_steps:.0} CFD steps"
+                "to {until_s} s: {dem_steps:.0} DEM steps of {grains}, {cfd_steps:.0} CFD steps"
             ),
             wall_s: couple,
         },
@@ -162,5 +205,65 @@ mod tests {
         let r6 = estimate(&ls, 6.0, &m).unwrap();
         let c6 = r6.iter().find(|r| r.stage == "couple").unwrap().wall_s;
         assert!((c6 / couple.wall_s - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_inflow_counts_half_the_grains_it_inserts() {
+        let ls = crate::scene::Scene::load(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/zhao2016-case4.toml"),
+        )
+        .unwrap();
+        let m = CostModel::builtin();
+        let rows = estimate(&ls, 100.0, &m).unwrap();
+        let couple = rows.iter().find(|r| r.stage == "couple").unwrap();
+        // 500 grains/s for 100 s: 25,000 on average.
+        assert!(
+            couple.work.contains("25000 grains on average"),
+            "{}",
+            couple.work
+        );
+        let mut bare = ls.clone();
+        bare.scene.couple.input_mode = 1;
+        let air_only = estimate(&bare, 100.0, &m).unwrap();
+        let air_only = air_only.iter().find(|r| r.stage == "couple").unwrap();
+        let dt = dem_setup::time_step(
+            &ls,
+            &dem_setup::material_table(&ls.scene).unwrap(),
+            None,
+            true,
+        )
+        .unwrap()
+        .dt_s;
+        let dem = 25_000.0
+            * (100.0 / dt)
+            * m.couple_dem_s_per_particle_step_full_resolution
+            * (1.0 + m.couple_overhead_share);
+        assert!(
+            ((couple.wall_s - air_only.wall_s) / dem - 1.0).abs() < 1e-9,
+            "{} - {} vs {dem}",
+            couple.wall_s,
+            air_only.wall_s
+        );
+    }
+
+    #[test]
+    fn a_higher_settle_threshold_shortens_the_settle_by_the_measured_decay() {
+        let m = CostModel::builtin();
+        let base = settle_simulated_s(&m, 0.1, 1e-12, true);
+        assert_eq!(base, m.settle_simulated_s_at_0_1_m_full_resolution);
+        assert_eq!(
+            settle_simulated_s(&m, 0.1, 1e-12, false),
+            m.settle_simulated_s_at_0_1_m
+        );
+        let ten = settle_simulated_s(&m, 0.1, 1e-11, true);
+        assert!((base - ten - m.settle_simulated_s_per_ke_decade).abs() < 1e-12);
+        // Outside the measured range the time is held at its ends.
+        assert_eq!(settle_simulated_s(&m, 0.1, 1e-14, true), base);
+        assert_eq!(
+            settle_simulated_s(&m, 0.1, 1e-8, true),
+            settle_simulated_s(&m, 0.1, 1e-10, true)
+        );
+        // A quarter of the depth falls in half the time.
+        assert!((settle_simulated_s(&m, 0.025, 1e-12, true) - 0.5 * base).abs() < 1e-12);
     }
 }

@@ -24,8 +24,10 @@ pub struct CostModel {
     /// The same two for real grains (coarse_grain_factor 1).
     pub settle_s_per_particle_step_full_resolution: f64,
     pub settle_simulated_s_at_0_1_m_full_resolution: f64,
-    /// The steady no-snow air, per fluid cell.
+    /// The steady no-snow air, per fluid cell, and the air stage's four models side by side
+    /// in units of that one solve.
     pub air_steady_s_per_fluid_cell: f64,
+    pub air_models_per_steady_solve: f64,
     /// The coupled run: DEM per particle-step (saltation included) of coarse-grained parcels and
     /// of real grains (a rebuild's share differs: the parcels' skins cannot widen as far within
     /// the slab), air per fluid-cell CFD step, and coupling plus I/O as a share of those two.
@@ -135,9 +137,9 @@ pub fn estimate(
             wall_s: fluid * m.air_steady_s_per_fluid_cell,
         },
         StageEstimate {
-            stage: "air x3",
-            work: "the four turbulence options compared (air-models.md)".into(),
-            wall_s: 3.0 * fluid * m.air_steady_s_per_fluid_cell,
+            stage: "air x4",
+            work: "the four turbulence options side by side (air-models.md)".into(),
+            wall_s: m.air_models_per_steady_solve * fluid * m.air_steady_s_per_fluid_cell,
         },
         StageEstimate {
             stage: "couple",

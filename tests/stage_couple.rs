@@ -617,6 +617,7 @@ fn the_cost_log_keeps_every_checkpointed_stretch() {
     let mut child = Command::new(COUPLE).args(&args).spawn().unwrap();
     let t0 = std::time::Instant::now();
     while rows().len() < 7 && t0.elapsed().as_secs() < 300 {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     child.kill().unwrap();

@@ -87,6 +87,17 @@ impl Progress {
         p
     }
 
+    /// As `new`, but lines every `--log-every` seconds even on a terminal: for displays that
+    /// run side by side, whose bars would draw over each other.
+    pub fn lines(len: u64, what: &str, quiet: bool) -> Self {
+        let quiet = quiet || QUIET.load(Ordering::Relaxed);
+        let mut p = Self::with_visibility(len, what, false);
+        if !quiet && log_every() > 0.0 {
+            p.log = Some(LogLines::new(what, log_every()));
+        }
+        p
+    }
+
     /// Log lines every `every_s` seconds whatever stderr is (tests, forced logging).
     pub fn logging(len: u64, what: &str, every_s: f64) -> Self {
         let mut p = Self::with_visibility(len, what, false);

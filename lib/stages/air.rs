@@ -67,6 +67,28 @@ pub fn solve_monitored_with(
     stop_when_steady: bool,
     turbulence_convection: crate::cfd::Convection,
 ) -> Result<MonitoredSolve, StageError> {
+    solve_monitored_display(
+        ls,
+        grid,
+        model,
+        settings,
+        stop_when_steady,
+        turbulence_convection,
+        false,
+    )
+}
+
+/// The solve, its progress as a bar on a terminal, or with `side_by_side` (solves sharing the
+/// terminal, whose bars would draw over each other) as lines only.
+fn solve_monitored_display(
+    ls: &LoadedScene,
+    grid: &Grid,
+    model: &str,
+    settings: Settings,
+    stop_when_steady: bool,
+    turbulence_convection: crate::cfd::Convection,
+    side_by_side: bool,
+) -> Result<MonitoredSolve, StageError> {
     let frame = RoofFrame::from_scene(ls);
     let fluid = super::adapters::fluid(ls);
     let settings = Settings {
@@ -87,11 +109,12 @@ pub fn solve_monitored_with(
     sv.settings.tol = 0.0;
     let mut residual_ok_at: Option<usize> = None;
     let t0 = Instant::now();
-    let bar = crate::report::Progress::new(
-        sv.settings.max_iter as u64,
-        &format!("air ({model})"),
-        false,
-    );
+    let (len, what) = (sv.settings.max_iter as u64, format!("air ({model})"));
+    let bar = if side_by_side {
+        crate::report::Progress::lines(len, &what, false)
+    } else {
+        crate::report::Progress::new(len, &what, false)
+    };
     let mut report = sv
         .solve_steady_monitored(&mut state, |r, st| {
             let s = CellSampler::u(grid, st);
@@ -188,7 +211,9 @@ fn solve_model(
     let mut failures = Vec::new();
     // Last resort, labelled: a model whose second-order k/epsilon solve still fails is solved
     // again with first-order k/epsilon (none needs it on the Case 1 mesh).
-    let solve = match solve_monitored(ls, grid, m, Settings::default(), !to_residual) {
+    let settings = Settings::default();
+    let ksi = settings.turbulence_convection;
+    let solve = match solve_monitored_display(ls, grid, m, settings, !to_residual, ksi, true) {
         Ok(r) => Some((r, m.to_string())),
         Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
             eprintln!(
@@ -197,7 +222,7 @@ fn solve_model(
             );
             failures.push((m.to_string(), e.message));
             let upwind = crate::cfd::Convection::Upwind;
-            match solve_monitored_with(ls, grid, m, Settings::default(), !to_residual, upwind) {
+            match solve_monitored_display(ls, grid, m, settings, !to_residual, upwind, true) {
                 Ok(r) => Some((r, format!("{m} (upwind k/eps)"))),
                 Err(e) if e.code == crate::cli::EXIT_NUMERICAL => {
                     eprintln!("snowdrift-air: {m} with upwind k/epsilon: {}", e.message);

@@ -203,18 +203,22 @@ struct CostMark {
 
 impl CostMark {
     fn new(run: &CoupledRun) -> Self {
+        // The phase clocks start at zero with the invocation, so the first row holds the
+        // spin-up and the first snapshot in its phases as in its wall time.
         CostMark {
             t_s: run.clock.time_s,
             wall_s: 0.0,
-            timings: run.timings,
+            timings: Timings::default(),
             counter: run.clock.coupling_counter,
         }
     }
 }
 
 /// Append to the cost log the stretch of simulated time since `mark` (nothing if none), and
-/// move the mark. Called at every checkpoint, so that a run killed without warning (a session's
-/// or a job's hard end) keeps the cost of everything up to the checkpoint it resumes from.
+/// move the mark. Called right after every checkpoint, so that a run killed without warning (a
+/// session's or a job's hard end) keeps the cost of everything up to the checkpoint it resumes
+/// from, but for a kill between the checkpoint's rename and its row (one stretch unlogged, never
+/// one logged twice).
 fn log_cost(
     dir: &Path,
     run: &CoupledRun,

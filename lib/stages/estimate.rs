@@ -16,8 +16,8 @@ use serde::Deserialize;
 pub struct CostModel {
     pub source: String,
     /// Settle: per particle-step, and the simulated time a bed of 0.1 m takes to come to rest
-    /// at the default 1e-12 J per grain (scaled with the square root of the depth, as a fall),
-    /// less this much per decade the scene's threshold lies above the default.
+    /// at the default 1e-12 J per grain, less this much per decade the scene's threshold lies
+    /// above the default (the difference scaled with the square root of the depth, as a fall).
     pub settle_s_per_particle_step: f64,
     pub settle_simulated_s_at_0_1_m: f64,
     pub settle_simulated_s_per_ke_decade: f64,

@@ -515,10 +515,10 @@ fn last_checkpoint(run_dir: &Path) -> (CheckpointReader, TimeSeries) {
     (r, ts)
 }
 
-/// The coupled stage on a prepared case into `<dir>/run`, quiet, with extra arguments.
-fn couple(c: &Case, extra: &[&str]) -> (i32, String) {
+/// The coupled stage's arguments on a prepared case into `<dir>/run`, quiet, with extra ones.
+fn couple_args(c: &Case, extra: &[&str]) -> Vec<String> {
     let run_dir = c.dir.join("run");
-    let mut args = vec![
+    let mut args: Vec<String> = [
         "--scene",
         &c.scene,
         "--mesh",
@@ -528,9 +528,18 @@ fn couple(c: &Case, extra: &[&str]) -> (i32, String) {
         "-o",
         run_dir.to_str().unwrap(),
         "--quiet",
-    ];
-    args.extend_from_slice(extra);
-    run(COUPLE, &args)
+    ]
+    .map(String::from)
+    .to_vec();
+    args.extend(extra.iter().map(|s| s.to_string()));
+    args
+}
+
+/// The coupled stage on a prepared case into `<dir>/run`, quiet, with extra arguments.
+fn couple(c: &Case, extra: &[&str]) -> (i32, String) {
+    let args = couple_args(c, extra);
+    let refs: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+    run(COUPLE, &refs)
 }
 
 /// Issue 26: `couple.inflow_box_x_m` / `inflow_box_z_m` place the inflow where the scene says,
@@ -599,22 +608,10 @@ fn the_cost_log_keeps_every_checkpointed_stretch() {
     assert!(steps_per_row >= 1.0 && r.iter().all(|w| w[7] == steps_per_row));
     // Killed (SIGKILL: nothing runs at the end) after a few more checkpoints: the rows still
     // reach the newest checkpoint but for at most the one being written when it died.
-    let mut args = vec![
-        "--scene".to_string(),
-        c.scene.clone(),
-        "--mesh".into(),
-        c.mesh.clone(),
-        "--bed".into(),
-        c.bed.clone(),
-        "-o".into(),
-        run_dir.to_str().unwrap().into(),
-        "--quiet".into(),
-        "--resume".into(),
-        "auto".into(),
-        "--until".into(),
-        "10".into(),
-    ];
-    let mut child = Command::new(COUPLE).args(&args).spawn().unwrap();
+    let mut child = Command::new(COUPLE)
+        .args(couple_args(&c, &["--resume", "auto", "--until", "10"]))
+        .spawn()
+        .unwrap();
     let t0 = std::time::Instant::now();
     while rows().len() < 7 && t0.elapsed().as_secs() < 300 {
         assert!(child.try_wait().unwrap().is_none(), "the run ended early");
@@ -634,10 +631,7 @@ fn the_cost_log_keeps_every_checkpointed_stretch() {
         "rows end at {logged} s, newest checkpoint {t_ckpt} s"
     );
     // Resumed from that checkpoint, the rows go on from it.
-    args.truncate(args.len() - 2);
-    args.extend(["--max-cfd-steps".into(), "2".into()]);
-    let refs: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
-    let (code, o) = run(COUPLE, &refs);
+    let (code, o) = couple(&c, &["--resume", "auto", "--max-cfd-steps", "2"]);
     assert_eq!(code, 75, "{o}");
     let r2 = rows();
     assert_eq!(r2.len(), r.len() + 2);

@@ -79,12 +79,11 @@ impl Progress {
     /// seconds off one, nothing if `quiet`.
     pub fn new(len: u64, what: &str, quiet: bool) -> Self {
         let quiet = quiet || QUIET.load(Ordering::Relaxed);
-        let terminal = std::io::stderr().is_terminal();
-        let mut p = Self::with_visibility(len, what, !quiet && terminal);
-        if !quiet && !terminal && log_every() > 0.0 {
-            p.log = Some(LogLines::new(what, log_every()));
+        if !quiet && std::io::stderr().is_terminal() {
+            Self::with_visibility(len, what, true)
+        } else {
+            Self::lines(len, what, quiet)
         }
-        p
     }
 
     /// As `new`, but lines every `--log-every` seconds even on a terminal: for displays that

@@ -55,31 +55,12 @@ pub fn solve_monitored(
 ) -> Result<MonitoredSolve, StageError> {
     // k/eps by the settings' scheme: van Leer by default, as OpenFOAM's limitedLinear.
     let conv = settings.turbulence_convection;
-    solve_monitored_with(ls, grid, model, settings, stop_when_steady, conv)
+    solve_monitored_display(ls, grid, model, settings, stop_when_steady, conv, false)
 }
 
-/// As `solve_monitored`, with the convection scheme of k and epsilon given.
-pub fn solve_monitored_with(
-    ls: &LoadedScene,
-    grid: &Grid,
-    model: &str,
-    settings: Settings,
-    stop_when_steady: bool,
-    turbulence_convection: crate::cfd::Convection,
-) -> Result<MonitoredSolve, StageError> {
-    solve_monitored_display(
-        ls,
-        grid,
-        model,
-        settings,
-        stop_when_steady,
-        turbulence_convection,
-        false,
-    )
-}
-
-/// The solve, its progress as a bar on a terminal, or with `side_by_side` (solves sharing the
-/// terminal, whose bars would draw over each other) as lines only.
+/// The solve with the convection scheme of k and epsilon given; its progress as a bar on a
+/// terminal, or with `side_by_side` (solves sharing the terminal, whose bars would draw over
+/// each other) as lines only.
 fn solve_monitored_display(
     ls: &LoadedScene,
     grid: &Grid,

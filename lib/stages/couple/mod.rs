@@ -202,13 +202,12 @@ struct CostMark {
 }
 
 impl CostMark {
-    fn new(run: &CoupledRun) -> Self {
-        // The phase clocks start at zero with the invocation, so the first row holds the
-        // spin-up and the first snapshot in its phases as in its wall time.
+    /// The mark at `run`'s present state, `wall_s` into the invocation, its phases at `timings`.
+    fn at(run: &CoupledRun, wall_s: f64, timings: Timings) -> Self {
         CostMark {
             t_s: run.clock.time_s,
-            wall_s: 0.0,
-            timings: Timings::default(),
+            wall_s,
+            timings,
             counter: run.clock.coupling_counter,
         }
     }
@@ -244,12 +243,7 @@ fn log_cost(
         code: 1,
         message: format!("{}: {e}", dir.join(cost::COST_LOG).display()),
     })?;
-    *mark = CostMark {
-        t_s: run.clock.time_s,
-        wall_s,
-        timings: run.timings,
-        counter: run.clock.coupling_counter,
-    };
+    *mark = CostMark::at(run, wall_s, run.timings);
     Ok(())
 }
 
@@ -355,7 +349,9 @@ pub fn run(
     let start_counter = run.clock.coupling_counter;
     let mut last_ckpt = resume_from.clone().unwrap_or_default();
     let t_sim0 = run.clock.time_s;
-    let mut mark = CostMark::new(&run);
+    // The phase clocks start at zero with the invocation, so the first row holds the spin-up
+    // and the first snapshot in its phases as in its wall time.
+    let mut mark = CostMark::at(&run, 0.0, Timings::default());
     while run.clock.coupling_counter < n_end {
         run.advance()?;
         let n = run.clock.coupling_counter;

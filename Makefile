@@ -92,6 +92,9 @@ PAPER_SUFFIX := $(if $(filter cg2,$(SCALE)),-cg2,)
 # yardstick for "the same form", once the second has run (or its record is kept).
 PAPER_SCATTER := tsuchiya2002-seed2$(PAPER_SUFFIX)
 PAPER_SCATTER_ARG := $(if $(wildcard out/$(PAPER_SCATTER)/run/done validation/paper$(PAPER_SUFFIX)/cases/$(PAPER_SCATTER).json),--scatter-case pipelines/$(PAPER_SCATTER).toml=out/$(PAPER_SCATTER))
+# Earlier runs of the cases (records kept when a case was run again): more realisation pairs.
+PAPER_REALISATIONS := validation/paper$(PAPER_SUFFIX)/realisations
+PAPER_SCATTER_ARG += $(if $(wildcard $(PAPER_REALISATIONS)/*.json),--realisations $(PAPER_REALISATIONS))
 PAPER_STATUS := out/paper/status$(PAPER_SUFFIX).tsv
 # The Eq. (34) fits of the roof sweep (validation/calibration-roof, coarse-grained parcels, so
 # for the cg2 set only): the report judges the paper's compensated speeds of Cases 2 and 4.

@@ -92,6 +92,11 @@ enum What {
         /// SCENE=OUT of a second realisation of Case 1: their difference is the yardstick.
         #[arg(long)]
         scatter_case: Option<String>,
+        /// A folder of earlier records of the cases (`<case>@<build>.json`): each is paired
+        /// with the runs of its case that end at the same time, and the yardstick becomes the
+        /// r.m.s. over all pairs (lib/validation/realisations.rs).
+        #[arg(long, value_name = "DIR")]
+        realisations: Option<PathBuf>,
         /// The published rows of Tables 3-4.
         #[arg(long, default_value = "data/reference/zhao2016_cases.csv")]
         table: PathBuf,
@@ -176,6 +181,7 @@ fn main() -> ExitCode {
         What::Paper {
             cases,
             scatter_case,
+            realisations,
             table,
             title,
             compensation,
@@ -183,6 +189,7 @@ fn main() -> ExitCode {
         } => paper(
             &cases,
             scatter_case.as_deref(),
+            realisations.as_deref(),
             &table,
             &compensation,
             &title,
@@ -221,9 +228,11 @@ fn main() -> ExitCode {
     finish("snowdrift-validate", r)
 }
 
+#[allow(clippy::too_many_arguments)] // one per flag of the subcommand
 fn paper(
     cases: &[String],
     scatter_case: Option<&str>,
+    realisations: Option<&std::path::Path>,
     table: &std::path::Path,
     compensation: &[PathBuf],
     title: &str,
@@ -231,9 +240,10 @@ fn paper(
 ) -> Result<(), StageError> {
     use snowdrift::validation::{
         paper::{paper_rows, write, CaseResult, ReportInputs},
-        paper_compensation, paper_record,
+        paper_compensation, paper_record, realisations as rl,
     };
-    // Read before any case: a bad calibration file is refused before the report is touched.
+    // Read before any case: a bad calibration file or realisation record is refused before the
+    // report is touched.
     let mut fits = vec![];
     for f in compensation {
         fits.extend(
@@ -241,6 +251,11 @@ fn paper(
                 .map_err(|e| StageError::bad_input(format!("--compensation {e}")))?,
         );
     }
+    let earlier = match realisations {
+        Some(d) => rl::load_dir(d)
+            .map_err(|e| StageError::bad_input(format!("--realisations {}: {e}", d.display())))?,
+        None => vec![],
+    };
     let split = |arg: &str| -> Result<(PathBuf, PathBuf), StageError> {
         arg.split_once('=')
             .map(|(a, b)| (PathBuf::from(a), PathBuf::from(b)))
@@ -277,7 +292,9 @@ fn paper(
         }
     }
     let first = read.iter().find(|c| c.table == 3 && c.case == 1).cloned();
-    let scatter = match scatter_case {
+    // (L2, largest bin, end time of the second realisation, whether against this report's
+    // Case 1: a record without a profile carries its L2 against the Case 1 of its day).
+    let seed: Option<(f64, f64, f64, bool)> = match scatter_case {
         None => None,
         Some(arg) => {
             let (scene, out) = split(arg)?;
@@ -291,21 +308,63 @@ fn paper(
                         paper_record::save(&second, d, &scene, &out.display().to_string(), output)
                             .map_err(StageError::bad_input)?;
                     println!("wrote {}", p.display());
-                    d.map(|d| d.0)
+                    d.map(|d| (d.0, d.1, second.t_end_s, true))
                 }
                 Err(e) => {
                     let r = paper_record::load(&scene, output).map_err(|re| {
                         StageError::bad_input(format!("--scatter-case {arg}: {e}; {re}"))
                     })?;
                     sources.push(r.provenance.clone());
-                    r.case.shape_difference(first).or(r.vs_case1).map(|d| d.0)
+                    let t = r.case.t_end_s;
+                    match r.case.shape_difference(first) {
+                        Some(d) => Some((d.0, d.1, t, true)),
+                        None => r.vs_case1.map(|d| (d.0, d.1, t, false)),
+                    }
                 }
             }
         }
     };
-    let appendix = paper_compensation::section(&read, &fits);
+    // The seed pair (as measured now, or as recorded) and the earlier runs' pairs.
+    let current: Vec<rl::Run> = read
+        .iter()
+        .map(|c| rl::Run {
+            case: c.clone(),
+            made: "this report's".into(),
+        })
+        .collect();
+    let (pairs, alone) = rl::pair_up(&earlier, &current);
+    let mut scatter_rows = pairs;
+    if let Some((l2, max_bin, t, now)) = seed {
+        scatter_rows.insert(
+            0,
+            rl::Pair {
+                label: "Case 1, another bed seed".into(),
+                a: "the seed-2 run".into(),
+                b: if now {
+                    "this report's".into()
+                } else {
+                    "Case 1 of its day (as recorded)".into()
+                },
+                t_end_a_s: t,
+                t_end_b_s: match (now, &first) {
+                    (true, Some(f)) => f.t_end_s,
+                    _ => f64::NAN,
+                },
+                l2,
+                max_bin,
+            },
+        );
+    }
+    let l2: Vec<f64> = scatter_rows.iter().map(|p| p.l2).collect();
+    let scatter = rl::rms(&l2);
+    let mut appendix = String::new();
+    if !earlier.is_empty() {
+        appendix.push_str(&rl::section(&scatter_rows, &alone, scatter));
+    }
+    appendix.push_str(&paper_compensation::section(&read, &fits));
     let inputs = ReportInputs {
         scatter,
+        scatter_pairs: l2.len(),
         missing: &missing,
         sources: &sources,
         appendix: &appendix,

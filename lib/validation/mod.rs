@@ -7,6 +7,7 @@ pub mod ladder;
 pub mod paper;
 pub mod paper_compensation;
 pub mod paper_record;
+pub mod realisations;
 pub mod report;
 
 pub use criteria::{Criteria, Judgement};

@@ -333,8 +333,10 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 /// What the report is made of besides the cases themselves.
 #[derive(Default)]
 pub struct ReportInputs<'a> {
-    /// The s/s_max L2 between two realisations of Case 1, if measured.
+    /// The s/s_max L2 between two realisations of a case, if measured: of one pair, or the
+    /// root mean square of `scatter_pairs` pairs (`realisations`).
     pub scatter: Option<f64>,
+    pub scatter_pairs: usize,
     /// Cases not in the report yet, and why.
     pub missing: &'a [String],
     /// Where the figures of cases not read from their chain came from (their records).
@@ -354,6 +356,7 @@ pub fn write(
 ) -> Result<PaperReport, String> {
     let ReportInputs {
         scatter,
+        scatter_pairs,
         missing,
         sources,
         appendix,
@@ -466,7 +469,16 @@ pub fn write(
             let within = l2 <= limit;
             let yard = scatter.map_or(
                 "0.15, as no second realisation of Case 1 was given".into(),
-                |s| format!("twice the {s:.3} between two realisations of Case 1"),
+                |s| {
+                    if scatter_pairs > 1 {
+                        format!(
+                            "twice the {s:.3} r.m.s. between two realisations of a case, over \
+                             {scatter_pairs} pairs (Realisation scatter, below)"
+                        )
+                    } else {
+                        format!("twice the {s:.3} between two realisations of Case 1")
+                    }
+                },
             );
             let claim = match (c.table, c.case) {
                 (3, 2) => "the stable form is basically identical to Case 1's",

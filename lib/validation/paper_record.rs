@@ -25,6 +25,9 @@ pub struct Recorded {
     pub vs_case1: Option<(f64, f64)>,
     /// Where the figures came from, when and by which build: for the report.
     pub provenance: String,
+    /// The build that wrote the record (`snowdrift 0.1.0 (<commit>)`) and when.
+    pub producer: String,
+    pub written: String,
 }
 
 /// `<report>/cases/<scene file stem>.json`.
@@ -88,7 +91,22 @@ pub fn load(scene_path: &Path, report: &Path) -> Result<Recorded, String> {
     if !p.exists() {
         return Err(format!("no record {}", p.display()));
     }
-    let j = read_json(&p)?;
+    load_at(&p, scene_path)
+}
+
+/// Read the record file `p`, wherever it is kept (a report's earlier realisation of a case,
+/// `realisations`), against the scene its `scene` key names.
+pub fn load_file(p: &Path) -> Result<Recorded, String> {
+    let j = read_json(p)?;
+    let scene = j
+        .get("scene")
+        .and_then(|v| v.as_str())
+        .ok_or_else(|| format!("{}: no key scene (the case's scene file)", p.display()))?;
+    load_at(p, Path::new(scene))
+}
+
+fn load_at(p: &Path, scene_path: &Path) -> Result<Recorded, String> {
+    let j = read_json(p)?;
     let field = |k: &str| {
         j.get(k)
             .ok_or_else(|| format!("{}: no key {k}", p.display()))
@@ -174,5 +192,7 @@ pub fn load(scene_path: &Path, report: &Path) -> Result<Recorded, String> {
         case,
         vs_case1,
         provenance,
+        producer: text("producer")?,
+        written: text("written")?,
     })
 }

@@ -339,3 +339,81 @@ fn the_paper_report_is_remade_from_its_records_when_the_chains_are_gone() {
     assert_eq!(recorded("tsuchiya2002-cg2"), Some(0));
     assert_eq!(recorded("zhao2016-case2-cg2"), Some(1));
 }
+
+#[test]
+fn the_yardstick_takes_every_pair_of_runs_of_one_case_at_one_end_time() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("snowdrift-paper-real-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let rise = |x: f64| if x < 2.5 { 0.5 + 0.5 * x / 2.5 } else { 0.7 };
+    let dip = |x: f64| if x < 2.5 { 0.4 + 0.6 * x / 2.5 } else { 0.6 };
+    chain(&dir.join("c1"), rise, 0.1, (28_000.0, 27_000.0), 2.0);
+    chain(&dir.join("c2"), dip, 0.07, (14_000.0, 17_000.0), 1.5);
+    let report = dir.join("report");
+    let earlier = dir.join("realisations");
+    let run = |with: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_snowdrift-validate"));
+        c.current_dir(root()).arg("paper");
+        for (s, d) in [("tsuchiya2002-cg2", "c1"), ("zhao2016-case2-cg2", "c2")] {
+            c.arg("--case")
+                .arg(format!("pipelines/{s}.toml={}", dir.join(d).display()));
+        }
+        if with {
+            c.arg("--realisations").arg(&earlier);
+        }
+        let o = c.arg("-o").arg(&report).output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+            std::fs::read_to_string(report.join("report.md")).unwrap_or_default(),
+        )
+    };
+    let (code, err, plain) = run(false);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!plain.contains("Realisation scatter"), "{plain}");
+    // An earlier Case 1 run at the same end time, 0.1 higher in every bin: L2 0.1 exactly. An
+    // earlier Case 2 run to another time: kept, not compared.
+    std::fs::create_dir_all(&earlier).unwrap();
+    let edit = |name: &str, f: &dyn Fn(&mut serde_json::Value)| {
+        let p = report.join(format!("cases/{name}.json"));
+        let mut j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+        f(&mut j);
+        std::fs::write(earlier.join(format!("{name}@old.json")), j.to_string()).unwrap();
+    };
+    edit("tsuchiya2002-cg2", &|j| {
+        for v in j["s_over_smax"].as_array_mut().unwrap() {
+            *v = serde_json::json!(v.as_f64().unwrap() + 0.1);
+        }
+    });
+    edit("zhao2016-case2-cg2", &|j| {
+        j["t_end_s"] = serde_json::json!(1.2)
+    });
+    let (code, err, md) = run(true);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(md.contains("## Realisation scatter"), "{md}");
+    assert!(md.contains("| 2.00 / 2.00 | 0.100 | 0.100 |"), "{md}");
+    assert!(md.contains("yardstick 0.200"), "{md}");
+    assert!(
+        md.contains("twice the 0.100 between two realisations"),
+        "{md}"
+    );
+    assert!(
+        md.contains("Case 2 (") && md.contains("the other runs end at 1.50 s"),
+        "{md}"
+    );
+    // A record without a profile is refused before the report is touched.
+    std::fs::write(
+        earlier.join("bad.json"),
+        r#"{"name": "tsuchiya2002-cg2", "scene": "pipelines/tsuchiya2002-cg2.toml"}"#,
+    )
+    .unwrap();
+    let (code, err, after) = run(true);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("bad.json") && err.contains("--realisations"),
+        "{err}"
+    );
+    assert_eq!(after, md);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

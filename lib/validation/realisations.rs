@@ -99,6 +99,11 @@ pub fn pair_up(earlier: &[Run], current: &[Run]) -> (Vec<Pair>, Vec<String>) {
         let mut found = false;
         let mut ends = vec![];
         for b in partners.filter(|b| b.case.name == a.case.name) {
+            // The report's case read from the very record kept here (not yet run again).
+            if a.case.t_end_s == b.case.t_end_s && a.case.s_over_smax == b.case.s_over_smax {
+                found = true;
+                continue;
+            }
             if !same_end(a.case.t_end_s, b.case.t_end_s) {
                 ends.push(format!("{:.2} s ({})", b.case.t_end_s, b.made));
                 continue;
@@ -241,6 +246,14 @@ mod tests {
         assert!(alone.is_empty(), "{alone:?}");
         let s = rms(&[pairs[0].l2, pairs[1].l2]).unwrap();
         assert!((s - ((0.01 + 0.04) / 2.0f64).sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_record_kept_before_its_case_ran_again_is_not_paired_with_itself() {
+        let earlier = [run("c3", "old", 20.8, &[0.0, 0.2, 1.0])];
+        let current = [run("c3", "old, from its record", 20.8, &[0.0, 0.2, 1.0])];
+        let (pairs, alone) = pair_up(&earlier, &current);
+        assert!(pairs.is_empty() && alone.is_empty(), "{pairs:?} {alone:?}");
     }
 
     #[test]

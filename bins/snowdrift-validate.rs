@@ -292,9 +292,7 @@ fn paper(
         }
     }
     let first = read.iter().find(|c| c.table == 3 && c.case == 1).cloned();
-    // (L2, largest bin, end time of the second realisation, whether against this report's
-    // Case 1: a record without a profile carries its L2 against the Case 1 of its day).
-    let seed: Option<(f64, f64, f64, bool)> = match scatter_case {
+    let seed = match scatter_case {
         None => None,
         Some(arg) => {
             let (scene, out) = split(arg)?;
@@ -308,63 +306,42 @@ fn paper(
                         paper_record::save(&second, d, &scene, &out.display().to_string(), output)
                             .map_err(StageError::bad_input)?;
                     println!("wrote {}", p.display());
-                    d.map(|d| (d.0, d.1, second.t_end_s, true))
+                    d.map(|d| rl::SeedPair {
+                        l2: d.0,
+                        max_bin: d.1,
+                        t_end_s: second.t_end_s,
+                        case1_t_end_s: Some(first.t_end_s),
+                    })
                 }
                 Err(e) => {
                     let r = paper_record::load(&scene, output).map_err(|re| {
                         StageError::bad_input(format!("--scatter-case {arg}: {e}; {re}"))
                     })?;
                     sources.push(r.provenance.clone());
-                    let t = r.case.t_end_s;
-                    match r.case.shape_difference(first) {
-                        Some(d) => Some((d.0, d.1, t, true)),
-                        None => r.vs_case1.map(|d| (d.0, d.1, t, false)),
-                    }
+                    let now = r
+                        .case
+                        .shape_difference(first)
+                        .map(|d| (d, Some(first.t_end_s)));
+                    now.or(r.vs_case1.map(|d| (d, None)))
+                        .map(|(d, case1_t_end_s)| rl::SeedPair {
+                            l2: d.0,
+                            max_bin: d.1,
+                            t_end_s: r.case.t_end_s,
+                            case1_t_end_s,
+                        })
                 }
             }
         }
     };
-    // The seed pair (as measured now, or as recorded) and the earlier runs' pairs.
-    let current: Vec<rl::Run> = read
-        .iter()
-        .map(|c| rl::Run {
-            case: c.clone(),
-            made: "this report's".into(),
-        })
-        .collect();
-    let (pairs, alone) = rl::pair_up(&earlier, &current);
-    let mut scatter_rows = pairs;
-    if let Some((l2, max_bin, t, now)) = seed {
-        scatter_rows.insert(
-            0,
-            rl::Pair {
-                label: "Case 1, another bed seed".into(),
-                a: "the seed-2 run".into(),
-                b: if now {
-                    "this report's".into()
-                } else {
-                    "Case 1 of its day (as recorded)".into()
-                },
-                t_end_a_s: t,
-                t_end_b_s: match (now, &first) {
-                    (true, Some(f)) => f.t_end_s,
-                    _ => f64::NAN,
-                },
-                l2,
-                max_bin,
-            },
-        );
-    }
-    let l2: Vec<f64> = scatter_rows.iter().map(|p| p.l2).collect();
-    let scatter = rl::rms(&l2);
+    let sc = rl::scatter(seed, &earlier, &read);
     let mut appendix = String::new();
     if !earlier.is_empty() {
-        appendix.push_str(&rl::section(&scatter_rows, &alone, scatter));
+        appendix.push_str(&rl::section(&sc.pairs, &sc.alone, sc.rms));
     }
     appendix.push_str(&paper_compensation::section(&read, &fits));
     let inputs = ReportInputs {
-        scatter,
-        scatter_pairs: l2.len(),
+        scatter: sc.rms,
+        scatter_pairs: sc.pairs.len(),
         missing: &missing,
         sources: &sources,
         appendix: &appendix,

@@ -142,6 +142,64 @@ pub fn pair_up(earlier: &[Run], current: &[Run]) -> (Vec<Pair>, Vec<String>) {
     (pairs, alone)
 }
 
+/// The pair of `--scatter-case`: Case 1 and its run with another bed seed.
+#[derive(Clone, Copy, Debug)]
+pub struct SeedPair {
+    pub l2: f64,
+    pub max_bin: f64,
+    /// End time of the seed-2 run.
+    pub t_end_s: f64,
+    /// End time of the Case 1 it was measured against: `None` when that was the Case 1 of the
+    /// record's day (a record with no profile carries only its L2).
+    pub case1_t_end_s: Option<f64>,
+}
+
+/// All the report's realisation pairs, the earlier runs left without one, and the r.m.s. of
+/// the pairs' L2.
+#[derive(Clone, Debug)]
+pub struct Scatter {
+    pub pairs: Vec<Pair>,
+    pub alone: Vec<String>,
+    pub rms: Option<f64>,
+}
+
+/// The seed pair first, then the pairs of `earlier` with each other and with the report's
+/// `current` cases.
+pub fn scatter(seed: Option<SeedPair>, earlier: &[Run], current: &[CaseResult]) -> Scatter {
+    let current: Vec<Run> = current
+        .iter()
+        .map(|c| Run {
+            case: c.clone(),
+            made: "this report's".into(),
+        })
+        .collect();
+    let (mut pairs, alone) = pair_up(earlier, &current);
+    if let Some(s) = seed {
+        pairs.insert(
+            0,
+            Pair {
+                label: "Case 1, another bed seed".into(),
+                a: "the seed-2 run".into(),
+                b: if s.case1_t_end_s.is_some() {
+                    "this report's".into()
+                } else {
+                    "Case 1 of its day (as recorded)".into()
+                },
+                t_end_a_s: s.t_end_s,
+                t_end_b_s: s.case1_t_end_s.unwrap_or(f64::NAN),
+                l2: s.l2,
+                max_bin: s.max_bin,
+            },
+        );
+    }
+    let l2: Vec<f64> = pairs.iter().map(|p| p.l2).collect();
+    Scatter {
+        rms: rms(&l2),
+        pairs,
+        alone,
+    }
+}
+
 /// The root mean square of the pairs' L2, `None` without pairs.
 pub fn rms(l2: &[f64]) -> Option<f64> {
     (!l2.is_empty()).then(|| (l2.iter().map(|x| x * x).sum::<f64>() / l2.len() as f64).sqrt())

@@ -336,7 +336,7 @@ fn paper(
     let sc = rl::scatter(seed, &earlier, &read);
     let mut appendix = String::new();
     if !earlier.is_empty() {
-        appendix.push_str(&rl::section(&sc.pairs, &sc.alone, sc.rms));
+        appendix.push_str(&sc.section());
     }
     appendix.push_str(&paper_compensation::section(&read, &fits));
     let inputs = ReportInputs {

@@ -45,11 +45,34 @@ fn chain(dir: &Path, shape: impl Fn(f64) -> f64, scale: f64, on_roof: (f64, f64)
     std::fs::write(dir.join("run/diagnostics.csv"), d).unwrap();
 }
 
+/// An empty scratch folder of this test process.
+fn fresh_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("snowdrift-paper{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Case 1's test form: s/s_max rising from 0.5 to 1 over x/H 0-2.5, then 0.7.
+fn rise(x: f64) -> f64 {
+    if x < 2.5 {
+        0.5 + 0.5 * x / 2.5
+    } else {
+        0.7
+    }
+}
+
+/// Case 2's test form: from 0.4 to 1 over x/H 0-2.5, then 0.6.
+fn dip(x: f64) -> f64 {
+    if x < 2.5 {
+        0.4 + 0.6 * x / 2.5
+    } else {
+        0.6
+    }
+}
+
 #[test]
 fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
-    let dir = std::env::temp_dir().join(format!("snowdrift-paper-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let rise = |x: f64| if x < 2.5 { 0.5 + 0.5 * x / 2.5 } else { 0.7 };
+    let dir = fresh_dir("");
     let steep = |x: f64| if x < 2.5 { 0.2 + 0.8 * x / 2.5 } else { 0.7 };
     let p = |n: &str| root().join(format!("pipelines/{n}.toml"));
     let case = |n: &str| dir.join(n);
@@ -221,10 +244,7 @@ fn the_paper_report_computes_t_n_inequality_30_and_the_verdicts() {
 #[test]
 fn the_paper_report_is_remade_from_its_records_when_the_chains_are_gone() {
     use std::process::Command;
-    let dir = std::env::temp_dir().join(format!("snowdrift-paper-rec-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let rise = |x: f64| if x < 2.5 { 0.5 + 0.5 * x / 2.5 } else { 0.7 };
-    let dip = |x: f64| if x < 2.5 { 0.4 + 0.6 * x / 2.5 } else { 0.6 };
+    let dir = fresh_dir("-rec");
     // The scenes are copied, so that one can be changed after its record is written.
     let scenes = dir.join("pipelines");
     std::fs::create_dir_all(&scenes).unwrap();
@@ -343,10 +363,7 @@ fn the_paper_report_is_remade_from_its_records_when_the_chains_are_gone() {
 #[test]
 fn the_yardstick_takes_every_pair_of_runs_of_one_case_at_one_end_time() {
     use std::process::Command;
-    let dir = std::env::temp_dir().join(format!("snowdrift-paper-real-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let rise = |x: f64| if x < 2.5 { 0.5 + 0.5 * x / 2.5 } else { 0.7 };
-    let dip = |x: f64| if x < 2.5 { 0.4 + 0.6 * x / 2.5 } else { 0.6 };
+    let dir = fresh_dir("-real");
     chain(&dir.join("c1"), rise, 0.1, (28_000.0, 27_000.0), 2.0);
     chain(&dir.join("c2"), dip, 0.07, (14_000.0, 17_000.0), 1.5);
     let report = dir.join("report");

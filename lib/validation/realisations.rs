@@ -200,6 +200,13 @@ pub fn scatter(seed: Option<SeedPair>, earlier: &[Run], current: &[CaseResult]) 
     }
 }
 
+impl Scatter {
+    /// The report's "Realisation scatter" section ([`section`]).
+    pub fn section(&self) -> String {
+        section(&self.pairs, &self.alone, self.rms)
+    }
+}
+
 /// The root mean square of the pairs' L2, `None` without pairs.
 pub fn rms(l2: &[f64]) -> Option<f64> {
     (!l2.is_empty()).then(|| (l2.iter().map(|x| x * x).sum::<f64>() / l2.len() as f64).sqrt())
